@@ -1,0 +1,5 @@
+import sys
+
+from ddp.cli import main
+
+sys.exit(main())
