@@ -1,0 +1,124 @@
+"""Hypothesis strategies: piecewise activation histories and random chronicles.
+
+Histories are built from segments (plateaus, ramps, noisy stretches, one-tick spikes) on a
+0.01 grid so that values hit the thresholds exactly now and then.  Chronicles have 2-4
+points, gestalts mostly between neighbouring points plus a few longer-range ones, optional
+``within`` bounds and an optional fact point; signal parameters are drawn per signal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from hypothesis import strategies as st
+
+from .reference import KINDS, Chron, Params
+
+DT_S = 0.025
+LEVELS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 0.8, 0.85, 0.9, 0.95, 1.0)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One random recognition problem."""
+
+    data: dict[str, np.ndarray]
+    params: dict[str, Params]
+    chrons: tuple[Chron, ...]
+    dt_s: float = DT_S
+
+    @property
+    def n_ticks(self) -> int:
+        return len(next(iter(self.data.values())))
+
+    @property
+    def signals(self) -> list[str]:
+        return list(self.data)
+
+
+@st.composite
+def history(draw: st.DrawFn, n_ticks: int) -> np.ndarray:
+    """One signal's values in [0, 1]: a sequence of shaped segments."""
+    out: list[float] = []
+    current = draw(st.sampled_from(LEVELS))
+    while len(out) < n_ticks:
+        shape = draw(st.sampled_from(("plateau", "plateau", "ramp", "ramp", "noise", "spike")))
+        length = draw(st.integers(1, 12))
+        if shape == "plateau":
+            current = draw(st.sampled_from(LEVELS))
+            seg = [current] * length
+        elif shape == "ramp":
+            target = draw(st.sampled_from(LEVELS))
+            seg = list(np.linspace(current, target, length + 1)[1:])
+            current = target
+        elif shape == "noise":
+            amp = draw(st.sampled_from((0.02, 0.05, 0.1)))
+            jitter = draw(st.lists(st.floats(-1, 1), min_size=length, max_size=length))
+            seg = [current + amp * j for j in jitter]
+        else:
+            seg = [draw(st.sampled_from(LEVELS))]
+        out.extend(seg)
+    arr = np.clip(np.round(np.array(out[:n_ticks], dtype=float), 2), 0.0, 1.0)
+    return arr
+
+
+@st.composite
+def params(draw: st.DrawFn) -> Params:
+    return Params(
+        hi=draw(st.sampled_from((0.6, 0.7, 0.8, 0.9))),
+        lo=draw(st.sampled_from((0.1, 0.2, 0.3, 0.4))),
+        min_hi=draw(st.integers(1, 3)),
+        min_lo=draw(st.integers(1, 3)),
+        tol=draw(st.sampled_from((0.0, 0.02, 0.05, 0.1))),
+    )
+
+
+@st.composite
+def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> Chron:
+    """A random chronicle over ``signals``; at least one gestalt."""
+    n_points = draw(st.integers(2, 4))
+    points = tuple(f"{name.lower()}_p{k}" for k in range(n_points - 1)) + ("t",)
+    item = st.tuples(st.sampled_from(KINDS), st.sampled_from(signals))
+    pairs = [(k, k + 1) for k in range(n_points - 1)]
+    extra = [(i, j) for i in range(n_points) for j in range(i + 2, n_points)]
+    gestalts = []
+    for i, j in pairs:
+        if draw(st.integers(0, 9)) < 8:
+            size = draw(st.sampled_from((1, 1, 1, 2)))
+            items = draw(st.lists(item, min_size=size, max_size=size, unique=True))
+            gestalts.append((i, j, tuple(items)))
+    for i, j in extra:
+        if draw(st.integers(0, 9)) < 2:
+            items = draw(st.lists(item, min_size=1, max_size=1))
+            gestalts.append((i, j, tuple(items)))
+    if not gestalts:
+        i, j = draw(st.sampled_from(pairs))
+        gestalts.append((i, j, (draw(item),)))
+    bounds = []
+    if draw(st.booleans()):
+        i, j = draw(st.sampled_from(pairs + extra))
+        bounds.append((i, j, draw(st.integers(1, max_span))))
+    fact_point = draw(st.one_of(st.none(), st.integers(0, n_points - 1)))
+    return Chron(name, points, tuple(gestalts), tuple(bounds), fact_point, None)
+
+
+@st.composite
+def cases(
+    draw: st.DrawFn, min_ticks: int = 10, max_ticks: int = 40, max_chronicles: int = 2
+) -> Case:
+    n_ticks = draw(st.integers(min_ticks, max_ticks))
+    n_signals = draw(st.integers(1, 3))
+    signals = [f"Sig{k}" for k in range(n_signals)]
+    data = {s: draw(history(n_ticks)) for s in signals}
+    prm = {s: draw(params()) for s in signals}
+    n_chrons = draw(st.integers(1, max_chronicles))
+    chrons = tuple(draw(chronicle(signals, f"C{k}", n_ticks)) for k in range(n_chrons))
+    return Case(data, prm, chrons)
+
+
+@st.composite
+def trigger_for(draw: st.DrawFn, chron: Chron) -> tuple[str, str]:
+    """A trigger line's qualitative activation, one of the chronicle's own items."""
+    items = [it for _, _, its in chron.gestalts for it in its]
+    return draw(st.sampled_from(items))
