@@ -1,0 +1,206 @@
+"""Replay benchmark: offline and online recognition on synthetic 40 Hz activation logs.
+
+    python benchmarks/replay.py [--hours 1] [--seed 0] [--quick] [--tracemalloc]
+
+Generates a seeded log of the nine Example 1 behaviors (``synthetic_log.py``), writes it
+as Parquet, and measures with the chronicles of ``benchmarks/chronicles/``:
+
+(a) offline replay of the log (read the file, qualitative extraction, grounding, solving),
+    after a warm-up run so imports and start-up are excluded — target <= 1.0 s per hour;
+(b) the same on a log four times as long — target <= 4.4x (linear);
+(c) online recognition, each ``push`` timed — mean <= 20 us, p99 <= 2 ms per tick;
+(d) online memory sampled every simulated 30 minutes over the long log — flat.
+
+It also compares the occurrences found with the episodes the generator staged, and the
+online occurrences with the offline ones.  It prints figures; it asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import os
+import sys
+import tempfile
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from ddp.logio import read_log, write_log  # noqa: E402
+from synthetic_log import generate  # noqa: E402
+
+from ddp.recognizer import OnlineRecognizer, load_chronicles, recognize  # noqa: E402
+
+CHRONICLES = sorted((HERE / "chronicles").glob("*.chr"))
+# Which staged episodes each chronicle should find.
+EXPECTED = {
+    "InRoom": ("entry",),
+    "PassedDoor": ("entry", "entry_timeout", "exit"),
+    "AbortedEntry": ("near_miss_turn",),
+    "LeftRoom": ("exit",),
+    "AvoidedObstacle": ("obstacle",),
+}
+HALF_HOUR_TICKS = 30 * 60 * 40
+
+
+def rss_mib() -> float:
+    """Resident set size of this process (Linux), MiB."""
+    with open("/proc/self/statm") as f:
+        pages = int(f.read().split()[1])
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def offline_seconds(path: Path, repeats: int) -> tuple[list[float], list]:
+    """Wall times of read + load + recognize, and the occurrences of the last run."""
+    times, occs = [], []
+    for _ in range(repeats):
+        gc.collect()
+        t0 = time.perf_counter()
+        log = read_log(path)
+        chrons = load_chronicles(CHRONICLES)
+        occs = recognize(log, chrons)
+        times.append(time.perf_counter() - t0)
+    return times, occs
+
+
+def online_run(path: Path, use_tracemalloc: bool) -> dict:
+    """Push every tick of the log, timing each push; sample memory every 30 simulated min."""
+    log = read_log(path)
+    chrons = load_chronicles(CHRONICLES)
+    rows = np.column_stack([log.values(s) for s in log.signals])
+    rec = OnlineRecognizer(chrons, signals=log.signals, dt_s=log.dt_s)
+    n = len(rows)
+    cost = np.empty(n, dtype=np.int64)
+    found = []
+    memory = []
+    if use_tracemalloc:
+        tracemalloc.start()
+    perf = time.perf_counter_ns
+    for i in range(n):
+        row = rows[i]
+        t0 = perf()
+        new = rec.push(row)
+        cost[i] = perf() - t0
+        if new:
+            found.extend(new)
+        if i % HALF_HOUR_TICKS == HALF_HOUR_TICKS - 1:
+            traced = tracemalloc.get_traced_memory()[0] / 2**20 if use_tracemalloc else None
+            memory.append(((i + 1) / 40 / 60, rss_mib(), traced))
+    t0 = perf()
+    found.extend(rec.finish())
+    finish_ns = perf() - t0
+    if use_tracemalloc:
+        tracemalloc.stop()
+    return {"cost_ns": cost, "found": found, "memory": memory, "finish_ns": finish_ns}
+
+
+def key(o) -> tuple:
+    return (o.chronicle, o.tick, o.fact_tick, o.fact_args)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--hours", type=float, default=1.0, help="length of the base log")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--quick", action="store_true", help="6-minute base log, one repeat")
+    ap.add_argument("--tracemalloc", action="store_true", help="trace Python memory online")
+    args = ap.parse_args(argv)
+    hours = 0.1 if args.quick else args.hours
+    repeats = 1 if args.quick else 3
+
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    with tempfile.TemporaryDirectory() as tmp:
+        base, long_ = Path(tmp) / "base.parquet", Path(tmp) / "long.parquet"
+        frame, staged = generate(hours, args.seed)
+        write_log(frame, base)
+        frame4, staged4 = generate(4 * hours, args.seed + 1)
+        write_log(frame4, long_)
+        warm = Path(tmp) / "warm.parquet"
+        write_log(generate(0.05, args.seed + 2)[0], warm)
+        offline_seconds(warm, 1)  # start-up: imports, clingo, caches
+
+        t1, occs = offline_seconds(base, repeats)
+        t4, occs4 = offline_seconds(long_, repeats)
+        online = online_run(long_, args.tracemalloc)
+
+    ticks = len(frame)
+    one, four = min(t1), min(t4)
+    cost_us = online["cost_ns"] / 1000.0
+    mean_us, p99_us, max_us = cost_us.mean(), np.percentile(cost_us, 99), cost_us.max()
+    mem = online["memory"]
+    rss = [m[1] for m in mem]
+    growth = (rss[-1] - rss[0]) if len(rss) > 1 else 0.0
+    target_1 = 1.0 * hours
+
+    table = Table(title=f"replay benchmark: {hours:g} h base log, {ticks} ticks, seed {args.seed}")
+    for col in ("figure", "measured", "target", ""):
+        table.add_column(col)
+
+    def row(name: str, value: str, target: str, ok: bool | None) -> None:
+        verdict = "" if ok is None else ("PASS" if ok else "FAIL")
+        table.add_row(name, value, target, verdict)
+
+    row(
+        "(a) offline, base log",
+        f"{one:.3f} s (runs {', '.join(f'{t:.3f}' for t in t1)})",
+        f"<= {target_1:.2f} s",
+        one <= target_1,
+    )
+    row(
+        "(b) offline, 4x log",
+        f"{four:.3f} s = {four / one:.2f}x",
+        "<= 4.4x",
+        four / one <= 4.4,
+    )
+    row("(c) online mean / tick", f"{mean_us:.1f} us", "<= 20 us", mean_us <= 20)
+    row("(c) online p99 / tick", f"{p99_us:.1f} us", "<= 2000 us", p99_us <= 2000)
+    row("(c) online max / tick", f"{max_us / 1000:.1f} ms", "", None)
+    row(
+        "(d) online RSS, every 30 min",
+        " ".join(f"{r:.1f}" for r in rss) + " MiB",
+        "flat",
+        growth <= max(5.0, 0.05 * rss[0]) if rss else None,
+    )
+    if args.tracemalloc:
+        traced = [m[2] for m in mem]
+        row("(d) traced Python heap", " ".join(f"{t:.2f}" for t in traced) + " MiB", "flat", None)
+
+    offline4 = sorted(map(key, occs4))
+    online4 = sorted(map(key, online["found"]))
+    row(
+        "online == offline (4x log)",
+        f"{len(online4)} vs {len(offline4)} occurrences",
+        "equal",
+        online4 == offline4,
+    )
+    delays = [o.reported_tick - o.tick for o in online["found"] if o.reported_tick is not None]
+    if delays:
+        row("online report delay", f"max {max(delays)} ticks", "<= min duration (12)", None)
+    console.print(table)
+
+    counts = Table(title="occurrences found vs episodes staged")
+    for col in ("chronicle", "base found", "base staged", "4x found", "4x staged"):
+        counts.add_column(col)
+    for name, episodes in EXPECTED.items():
+        counts.add_row(
+            name,
+            str(sum(o.chronicle == name for o in occs)),
+            str(sum(staged[e] for e in episodes)),
+            str(sum(o.chronicle == name for o in occs4)),
+            str(sum(staged4[e] for e in episodes)),
+        )
+    console.print(counts)
+    console.print(f"staged (base): {dict(staged)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
