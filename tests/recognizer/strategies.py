@@ -122,3 +122,45 @@ def trigger_for(draw: st.DrawFn, chron: Chron) -> tuple[str, str]:
     """A trigger line's qualitative activation, one of the chronicle's own items."""
     items = [it for _, _, its in chron.gestalts for it in its]
     return draw(st.sampled_from(items))
+
+
+# ---------------------------------------------------------------------------------------
+# Feeding a case to the recognizer under test
+# ---------------------------------------------------------------------------------------
+
+
+def frame_of(case: Case):
+    """The case as a log table: ``time`` in seconds plus one column per signal."""
+    import polars as pl
+
+    cols = {"time": np.arange(case.n_ticks) * case.dt_s}
+    cols.update({s: np.asarray(x, dtype=float) for s, x in case.data.items()})
+    return pl.DataFrame(cols)
+
+
+def load_text(text: str):
+    """Chronicle text -> the recognizer's ChronicleSet, through a real ``.chr`` file."""
+    import tempfile
+    from pathlib import Path
+
+    from ddp.recognizer import load_chronicles
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "case.chr"
+        path.write_text(text)
+        return load_chronicles([path])
+
+
+def run_online(chronicles, case: Case) -> list:
+    """Push the case tick by tick, then finish; every occurrence reported, in order."""
+    from ddp.recognizer import OnlineRecognizer
+
+    rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
+    rows = np.column_stack([case.data[s] for s in case.signals])
+    out = []
+    for i in range(case.n_ticks):
+        for o in rec.push(rows[i]):
+            out.append((i, o))
+    for o in rec.finish():
+        out.append((None, o))
+    return out

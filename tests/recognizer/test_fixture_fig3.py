@@ -1,0 +1,187 @@
+"""The paper's worked example (Fig. 3, eq. 15): the fixture in ``tests/data/fig3``.
+
+The reference (written from the spec) must reproduce ``expected.json`` — recognition at
+tick 276, fact dated at tick 246, and the feasible range of every point — and so must the
+offline recognizer, the online recognizer and ``ddp replay --json``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from . import reference as ref
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "fig3"
+DT_S = 0.1  # 10 samples per time unit
+EXPECTED = json.loads((DATA / "expected.json").read_text())
+
+# eq. 15 as plain data, transcribed from the paper (no ``within`` in the fixture's file).
+POINTS = ("t0", "t1", "t2", "t3", "t4", "t")
+INROOM = ref.Chron(
+    "InRoom",
+    POINTS,
+    (
+        (4, 5, (("fall", "GoThruDoor"),)),
+        (3, 4, (("rise", "GoThruDoor"), ("fall", "TurnToDoor"), ("hi", "CloseToDoor"))),
+        (2, 3, (("hi", "TurnToDoor"), ("lo", "InCorridor"))),
+        (1, 2, (("rise", "TurnToDoor"), ("rise", "CloseToDoor"), ("fall", "InCorridor"))),
+        (0, 1, (("hi", "InCorridor"),)),
+        (0, 5, (("lo", "TimeOut"),)),
+    ),
+    (),
+    4,
+    "InRoom",
+)
+GESTALT = INROOM.gestalts[1][2]  # rise(GoThruDoor), fall(TurnToDoor), hi(CloseToDoor)
+
+
+@pytest.fixture(scope="module")
+def data() -> dict[str, np.ndarray]:
+    with open(DATA / "activations.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "time"}
+
+
+@pytest.fixture(scope="module")
+def params(data) -> dict[str, ref.Params]:
+    # signal default hi=0.8 lo=0.2 min=0.3s tol=0.05 -> 3 ticks at 10 Hz
+    return {s: ref.Params(0.8, 0.2, 3, 3, 0.05) for s in data}
+
+
+@pytest.fixture(scope="module")
+def tables(data, params) -> ref.Tables:
+    return ref.build_tables(data, params, INROOM)
+
+
+def test_expected_file_is_the_one_occurrence():
+    assert len(EXPECTED) == 1
+    e = EXPECTED[0]
+    assert (e["chronicle"], e["tick"], e["fact"]["tick"]) == ("InRoom", 276, 246)
+    assert e["time"] == pytest.approx(27.6)
+
+
+# ---------------------------------------------------------------------- the reference
+
+
+def test_reference_recognizes_inroom_at_276_dated_246(data, params, tables):
+    results = ref.solve(data, params, INROOM, tables=tables)
+    assert ref.occurrences_from(results) == [ref.RefOccurrence(276, 246)]
+
+
+@pytest.mark.parametrize("point", range(len(POINTS)))
+def test_reference_feasible_ranges_match_expected(data, params, tables, point):
+    lo, hi = (round(v / DT_S) for v in EXPECTED[0]["feasible_ranges_at_tick"][POINTS[point]])
+
+    def feasible(v: int) -> bool:
+        return ref.feasible_range(data, params, INROOM, 276, point, v, tables=tables)
+
+    assert feasible(lo) and feasible(hi)
+    assert not feasible(lo - 1) and not feasible(hi + 1)
+
+
+def test_paper_substitution_is_a_valid_assignment(data, params):
+    # "t=28, t0=3, t1=12, t2=16, t3=20, t4=24" (times; ticks are 10x).
+    assignment = [30, 120, 160, 200, 240, 280]
+    assert ref.witness_problems(data, params, INROOM, assignment) == []
+
+
+@pytest.mark.parametrize(
+    ("a", "c", "holds"), [(20, 24, True), (16, 23, True), (16, 24, True), (16, 25, False)]
+)
+def test_paper_gestalt_statement(data, params, a, c, holds):
+    assert ref.gestalt_holds(data, params, GESTALT, a * 10, c * 10) is holds
+
+
+# ---------------------------------------------------------------------- the recognizer
+
+try:
+    import ddp.recognizer as rec
+
+    HAVE_API = all(hasattr(rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer"))
+except ImportError:  # pragma: no cover
+    HAVE_API = False
+needs_recognizer = pytest.mark.skipif(
+    not HAVE_API, reason="ddp.recognizer does not export its API yet"
+)
+
+
+@pytest.fixture(scope="module")
+def chronicles():
+    return rec.load_chronicles([DATA / "inroom.chr"])
+
+
+def check_occurrences(occs, data, params) -> None:
+    e = EXPECTED[0]
+    assert [(o.chronicle, o.tick, o.fact, o.fact_tick) for o in occs] == [
+        (e["chronicle"], e["tick"], e["fact"]["name"], e["fact"]["tick"])
+    ]
+    o = occs[0]
+    assert o.time == pytest.approx(e["time"])
+    assert o.fact_time == pytest.approx(e["fact"]["time"])
+    assert o.fact_args == ()
+    assert o.fact_atom() == "InRoom"
+    assignment = [o.points[p] for p in POINTS]
+    assert ref.witness_problems(data, params, INROOM, assignment) == []
+    for p in POINTS:
+        lo, hi = EXPECTED[0]["feasible_ranges_at_tick"][p]
+        assert lo - 1e-9 <= o.points[p] * DT_S <= hi + 1e-9
+
+
+@needs_recognizer
+def test_offline_recognize(chronicles, data, params):
+    from ddp.logio import read_log
+
+    log = read_log(DATA / "activations.csv")
+    assert log.dt_s == pytest.approx(DT_S)
+    check_occurrences(rec.recognize(log, chronicles), data, params)
+
+
+@needs_recognizer
+def test_online_recognizer(chronicles, data, params):
+    from ddp.logio import read_log
+
+    log = read_log(DATA / "activations.csv")
+    online = rec.OnlineRecognizer(chronicles, signals=log.signals, dt_s=log.dt_s)
+    rows = np.column_stack([log.values(s) for s in log.signals])
+    found = []
+    for i, row in enumerate(rows):
+        for o in online.push(row):
+            assert o.reported_tick == i
+            found.append(o)
+    found.extend(online.finish())
+    check_occurrences(found, data, params)
+    # min=0.3s is 3 ticks: certain at most 3 ticks after the recognition tick.
+    assert 276 <= found[0].reported_tick <= 279
+
+
+@needs_recognizer
+def test_replay_json_through_the_cli(capsys):
+    from ddp.cli import main
+
+    try:
+        status = main(
+            [
+                "replay",
+                str(DATA / "activations.csv"),
+                "--chronicles",
+                str(DATA / "inroom.chr"),
+                "--json",
+            ]
+        )
+    except SystemExit as exc:  # click's standalone mode
+        status = exc.code
+    assert status in (0, None)
+    out = json.loads(capsys.readouterr().out)
+    items = out if isinstance(out, list) else out.get("occurrences", out)
+    assert len(items) == 1
+    got, e = items[0], EXPECTED[0]
+    assert (got["chronicle"], got["tick"]) == (e["chronicle"], e["tick"])
+    assert got["time"] == pytest.approx(e["time"])
+    assert got["fact"]["name"] == e["fact"]["name"]
+    assert got["fact"]["tick"] == e["fact"]["tick"]
+    assert got["fact"]["time"] == pytest.approx(e["fact"]["time"])

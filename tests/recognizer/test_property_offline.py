@@ -1,0 +1,47 @@
+"""Offline ``recognize`` against the reference on random histories and chronicles."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+
+from . import reference as ref
+from .strategies import Case, cases, frame_of, load_text
+
+_rec = pytest.importorskip("ddp.recognizer")
+if not all(hasattr(_rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer")):
+    pytest.skip("ddp.recognizer does not export its API yet", allow_module_level=True)
+recognize = _rec.recognize
+
+
+def check_against_reference(case: Case, occs) -> None:
+    """Same occurrences (tick, fact tick) per chronicle; every witness valid; times right."""
+    for chron in case.chrons:
+        expect = ref.recognize(case.data, case.params, chron)
+        got = sorted((o for o in occs if o.chronicle == chron.name), key=lambda o: o.tick)
+        assert [(o.tick, o.fact_tick) for o in got] == [(e.tick, e.fact_tick) for e in expect]
+        for o in got:
+            assert o.fact == (chron.fact or chron.name)
+            assert o.fact_args == ()
+            assert o.time == pytest.approx(o.tick * case.dt_s)
+            assert o.fact_time == pytest.approx(o.fact_tick * case.dt_s)
+            assert set(o.points) == set(chron.points)
+            assignment = [o.points[p] for p in chron.points]
+            assert assignment[-1] == o.tick
+            assert ref.witness_problems(case.data, case.params, chron, assignment) == []
+    names = {c.name for c in case.chrons}
+    assert all(o.chronicle in names for o in occs)
+
+
+@given(cases())
+def test_offline_equals_reference(case):
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    check_against_reference(case, recognize(frame_of(case), chronicles))
+
+
+@given(cases(min_ticks=20, max_ticks=40, max_chronicles=1))
+def test_offline_equals_reference_with_unit_minimums(case):
+    params = {s: ref.Params(p.hi, p.lo, 1, 1, p.tol) for s, p in case.params.items()}
+    case = Case(case.data, params, case.chrons, case.dt_s)
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    check_against_reference(case, recognize(frame_of(case), chronicles))

@@ -1,0 +1,73 @@
+"""Online recognition: the offline occurrences, each once, within the delay bound."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from . import reference as ref
+from .strategies import Case, cases, frame_of, load_text, run_online, trigger_for
+from .test_property_offline import check_against_reference
+
+_rec = pytest.importorskip("ddp.recognizer")
+if not all(hasattr(_rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer")):
+    pytest.skip("ddp.recognizer does not export its API yet", allow_module_level=True)
+recognize = _rec.recognize
+
+
+def key(o) -> tuple:
+    return (o.chronicle, o.tick, o.fact_tick, o.fact, o.fact_args)
+
+
+def check_online(case: Case, chronicles) -> list:
+    reported = run_online(chronicles, case)
+    occs = [o for _, o in reported]
+    check_against_reference(case, occs)
+    keys = [(o.chronicle, o.tick) for o in occs]
+    assert len(keys) == len(set(keys)), "an occurrence was reported twice"
+    by_name = {c.name: c for c in case.chrons}
+    for pushed_at, o in reported:
+        d = ref.max_min_duration(case.params, by_name[o.chronicle])
+        assert o.reported_tick is not None
+        if pushed_at is not None:
+            assert o.reported_tick == pushed_at
+        assert o.tick <= o.reported_tick <= o.tick + d, (o.tick, o.reported_tick, d)
+    return occs
+
+
+@given(cases())
+def test_online_equals_reference(case):
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    check_online(case, chronicles)
+
+
+@given(cases(max_chronicles=1))
+def test_online_equals_offline(case):
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    online = sorted(map(key, check_online(case, chronicles)))
+    offline = sorted(map(key, recognize(frame_of(case), chronicles)))
+    assert online == offline
+
+
+@given(cases(max_chronicles=1))
+def test_unit_minimums_report_at_the_recognition_tick(case):
+    params = {s: ref.Params(p.hi, p.lo, 1, 1, p.tol) for s, p in case.params.items()}
+    case = Case(case.data, params, case.chrons, case.dt_s)
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    for o in check_online(case, chronicles):
+        assert o.reported_tick == o.tick
+
+
+@given(st.data(), cases(max_chronicles=1))
+def test_trigger_never_changes_a_result(data, case):
+    chron = case.chrons[0]
+    trig = {chron.name: data.draw(trigger_for(chron))}
+    plain = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    triggered = load_text(ref.render(case.chrons, case.params, case.dt_s, trigger=trig))
+    frame = frame_of(case)
+    assert sorted(map(key, recognize(frame, triggered))) == sorted(
+        map(key, recognize(frame, plain))
+    )
+    online = [key(o) for _, o in run_online(triggered, case)]
+    assert sorted(online) == sorted(map(key, recognize(frame, plain)))
