@@ -1,0 +1,156 @@
+"""Hand-made cases of the recognition semantics, each with its answer worked out by hand.
+
+Every case is checked three ways: the reference, the offline recognizer and the online
+recognizer must all give the stated occurrences.  The cases pin the corners of the spec
+that random data reaches only now and then: a too-short L run does not join two H runs,
+values equal to a threshold count, a filtered spike still counts in the monotonicity test,
+``within`` bounds, and the largest fact tick.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from . import reference as ref
+from .strategies import Case, frame_of, load_text, run_online
+
+try:
+    import ddp.recognizer as rec
+
+    HAVE_API = all(hasattr(rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer"))
+except ImportError:  # pragma: no cover
+    HAVE_API = False
+
+
+def chron(points, gestalts, bounds=(), fact_point=None) -> ref.Chron:
+    return ref.Chron("Case", tuple(points), tuple(gestalts), tuple(bounds), fact_point, None)
+
+
+P1 = ref.Params(0.8, 0.2, 1, 1, 0.05)
+CASES = {
+    # An L tick shorter than min_lo between two H runs becomes M: two H runs, two occurrences.
+    "short_lo_does_not_join_hi_runs": (
+        {"A": [0.9] * 5 + [0.1] + [0.9] * 5},
+        {"A": ref.Params(0.8, 0.2, 1, 3, 0.05)},
+        chron(["a", "t"], [(0, 1, (("hi", "A"),))]),
+        [(1, 1), (7, 7)],
+    ),
+    # x == lo is L and x == hi is H; the rise is (1, 3); fact at a: the largest a is 1.
+    "threshold_values_count": (
+        {"A": [0.2, 0.2, 0.5, 0.8, 0.8]},
+        {"A": P1},
+        chron(["a", "t"], [(0, 1, (("rise", "A"),))], fact_point=0),
+        [(3, 1)],
+    ),
+    # A spike to 0.9 (H run of 1 < min_hi 2, so M) still counts for monotonicity: no rise.
+    "filtered_spike_breaks_monotonicity": (
+        {"A": [0.1, 0.1, 0.5, 0.9, 0.6, 0.7, 0.9, 0.9]},
+        {"A": ref.Params(0.8, 0.2, 2, 1, 0.05)},
+        chron(["a", "t"], [(0, 1, (("rise", "A"),))]),
+        [],
+    ),
+    # ... unless the tolerance allows the dip: rise (1, 6), recognized at 6.
+    "tolerance_allows_the_dip": (
+        {"A": [0.1, 0.1, 0.5, 0.9, 0.6, 0.7, 0.9, 0.9]},
+        {"A": ref.Params(0.8, 0.2, 2, 1, 0.35)},
+        chron(["a", "t"], [(0, 1, (("rise", "A"),))]),
+        [(6, 6)],
+    ),
+    # A falling edge straight from H to L (no M tick between).
+    "adjacent_fall": (
+        {"A": [0.9, 0.9, 0.1, 0.1]},
+        {"A": P1},
+        chron(["a", "t"], [(0, 1, (("fall", "A"),))]),
+        [(2, 2)],
+    ),
+    # L, M, back to L: no edge at all.
+    "no_edge_without_the_other_level": (
+        {"A": [0.1, 0.1, 0.5, 0.6, 0.1, 0.1]},
+        {"A": P1},
+        chron(["a", "t"], [(0, 1, (("rise", "A"),))]),
+        [],
+    ),
+    # hi(A) then hi(B), t - p0 <= 3: R = {4, 5, 6}; at t = 4 only p1 = 3 fits.
+    "within_bound_and_fact_point": (
+        {"A": [0.9] * 5 + [0.1] * 5, "B": [0.1] * 3 + [0.9] * 6 + [0.1]},
+        {"A": P1, "B": P1},
+        chron(["p0", "p1", "t"], [(0, 1, (("hi", "A"),)), (1, 2, (("hi", "B"),))], [(0, 2, 3)], 1),
+        [(4, 3)],
+    ),
+    # Same, fact at p0: at t = 4, p0 ranges over {1, 2}; the largest is 2.
+    "largest_fact_tick": (
+        {"A": [0.9] * 5 + [0.1] * 5, "B": [0.1] * 3 + [0.9] * 6 + [0.1]},
+        {"A": P1, "B": P1},
+        chron(["p0", "p1", "t"], [(0, 1, (("hi", "A"),)), (1, 2, (("hi", "B"),))], [(0, 2, 3)], 0),
+        [(4, 2)],
+    ),
+    # Edges of two signals need not be synchronous, only inside [a, t].
+    "asynchronous_edges": (
+        {"A": [0.1, 0.1, 0.9, 0.9, 0.9, 0.9, 0.9], "B": [0.9, 0.9, 0.9, 0.9, 0.5, 0.1, 0.1]},
+        {"A": P1, "B": P1},
+        chron(["a", "t"], [(0, 1, (("rise", "A"), ("fall", "B")))]),
+        [(5, 5)],
+    ),
+}
+
+
+def as_case(name: str) -> Case:
+    data, params, c, _ = CASES[name]
+    return Case({s: np.array(v, dtype=float) for s, v in data.items()}, params, (c,))
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_reference(name):
+    case, expect = as_case(name), CASES[name][3]
+    occs = ref.recognize(case.data, case.params, case.chrons[0])
+    assert [(o.tick, o.fact_tick) for o in occs] == expect
+    assert ref.recognize_exhaustive(case.data, case.params, case.chrons[0]) == occs
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+@pytest.mark.parametrize("name", CASES)
+def test_offline_and_online(name):
+    case, expect = as_case(name), CASES[name][3]
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    offline = rec.recognize(frame_of(case), chronicles)
+    assert [(o.tick, o.fact_tick) for o in offline] == expect
+    online = [o for _, o in run_online(chronicles, case)]
+    assert [(o.tick, o.fact_tick) for o in online] == expect
+    for o in offline + online:
+        assignment = [o.points[p] for p in case.chrons[0].points]
+        assert ref.witness_problems(case.data, case.params, case.chrons[0], assignment) == []
+
+
+# ---------------------------------------------------------------------- bad input
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+@pytest.mark.parametrize(
+    ("body", "line"),
+    [
+        ("chronicle X\n  points a < t\n  [a, u] hi(A)\nend\n", 3),  # undeclared point
+        ("chronicle X\n  points a < t\n  [t, a] hi(A)\nend\n", 3),  # backwards
+        ("chronicle X\n  points a < t\n  [a, t] high(A)\nend\n", 3),  # unknown activation
+        ("chronicle X\n  points a < t\n  within t - a <= 3\nend\n", 3),  # duration unit
+    ],
+)
+def test_bad_chronicle_text_is_an_input_error_at_its_line(body, line):
+    from ddp.errors import InputError
+
+    with pytest.raises(InputError) as exc:
+        load_text(body)
+    assert exc.value.line == line
+    assert str(exc.value).split(":")[1] == str(line)
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_missing_signal_is_named():
+    from ddp.errors import InputError
+
+    case = as_case("adjacent_fall")
+    chronicles = load_text("chronicle X\n  points a < t\n  [a, t] hi(Nope)\nend\n")
+    with pytest.raises(InputError, match="Nope"):
+        rec.recognize(frame_of(case), chronicles)
+    with pytest.raises(InputError, match="Nope"):
+        rec.OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
