@@ -1,0 +1,25 @@
+"""Chronicle recognition (paper Sec. 6): qualitative activations, chronicles, clingo matching.
+
+Pipeline, one module each: ``qualitative`` (levels, runs, edges) -> ``language`` (the
+chronicle files) -> ``compiler`` (chronicles to ASP) -> ``matching`` (offline: clingo
+decides) and ``online`` (tick by tick) -> ``plot``.
+"""
+
+from __future__ import annotations
+
+from ddp.recognizer.language import Chronicle, ChronicleSet, SignalParams, load_chronicles, parse_text
+from ddp.recognizer.matching import recognize
+from ddp.recognizer.occurrence import FactInterval, Occurrence
+from ddp.recognizer.online import OnlineRecognizer
+
+__all__ = [
+    "Chronicle",
+    "ChronicleSet",
+    "FactInterval",
+    "Occurrence",
+    "OnlineRecognizer",
+    "SignalParams",
+    "load_chronicles",
+    "parse_text",
+    "recognize",
+]

@@ -1,0 +1,167 @@
+"""Activation logs in and out: Parquet, Arrow IPC (file or stream) and CSV, validated.
+
+A log is a ``time`` column (seconds, strictly increasing, uniform period) plus one
+Float64 column per signal. Every check is vectorized; a problem raises
+:class:`~ddp.errors.InputError` naming the file, the 1-based data row and the column.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ddp.errors import InputError
+
+if TYPE_CHECKING:
+    import polars as pl
+
+IPC_SUFFIXES = (".arrow", ".arrows", ".ipc", ".feather")
+SUFFIXES = (".parquet", ".csv", *IPC_SUFFIXES)
+UNIFORM_RTOL = 1e-6
+
+
+@dataclass(frozen=True)
+class ActivationLog:
+    """A validated activation log: ``time`` plus one Float64 column per signal."""
+
+    frame: pl.DataFrame
+    dt_s: float
+    path: Path | None = None
+
+    @property
+    def signals(self) -> list[str]:
+        """Column names except ``time``, in file order."""
+        return [c for c in self.frame.columns if c != "time"]
+
+    @property
+    def n_ticks(self) -> int:
+        return self.frame.height
+
+    def values(self, signal: str) -> np.ndarray:
+        """The signal's values as a float64 array (one per tick)."""
+        return self.frame.get_column(signal).to_numpy().astype(np.float64, copy=False)
+
+
+def read_log(path: str | Path) -> ActivationLog:
+    """Read and validate a log by suffix (``.parquet``, ``.arrow``/``.arrows``/``.ipc``/``.feather``, ``.csv``)."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(path, "no such file")
+    suffix = path.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise InputError(path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})")
+    try:
+        frame = _read_frame(path, suffix)
+    except InputError:
+        raise
+    except Exception as exc:  # a corrupt or foreign file: report it as bad input
+        raise InputError(path, f"cannot read {suffix[1:]} log: {exc}") from None
+    return validate_frame(frame, path)
+
+
+def _read_frame(path: Path, suffix: str) -> pl.DataFrame:
+    import polars as pl
+
+    if suffix == ".parquet":
+        return pl.read_parquet(path)
+    if suffix == ".csv":
+        return pl.read_csv(path, infer_schema_length=None)
+    return _read_ipc(path)
+
+
+def _read_ipc(path: Path) -> pl.DataFrame:
+    """An Arrow IPC file or stream; a stream cut short is read up to its last full batch."""
+    import polars as pl
+    import pyarrow as pa
+    import pyarrow.ipc as ipc
+
+    try:
+        return pl.from_arrow(ipc.open_file(path).read_all())
+    except pa.ArrowInvalid:
+        pass
+    batches = []
+    with pa.OSFile(str(path), "rb") as source:
+        try:
+            reader = ipc.open_stream(source)
+        except pa.ArrowInvalid as exc:
+            raise InputError(path, f"not an Arrow IPC file or stream: {exc}") from None
+        schema = reader.schema
+        while True:
+            try:
+                batches.append(reader.read_next_batch())
+            except StopIteration:
+                break
+            except (pa.ArrowInvalid, OSError):  # truncated: keep the complete batches
+                break
+    return pl.from_arrow(pa.Table.from_batches(batches, schema=schema))
+
+
+def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> ActivationLog:
+    """Check a table against the log contract and return it as an :class:`ActivationLog`."""
+    import polars as pl
+
+    if "time" not in frame.columns:
+        raise InputError(path, "missing 'time' column", 1, 1)
+    for col, dtype in frame.schema.items():
+        if not dtype.is_numeric():
+            raise InputError(path, f"column '{col}' is not numeric ({dtype})", 1, 1, col)
+    if frame.height == 0:
+        raise InputError(path, "empty log: no data rows", 1, 1)
+    frame = frame.select(pl.all().cast(pl.Float64))
+    for col_index, col in enumerate(frame.columns, start=1):
+        x = frame.get_column(col).to_numpy()
+        if frame.get_column(col).null_count():
+            row = int(np.flatnonzero(frame.get_column(col).is_null().to_numpy())[0])
+            raise InputError(path, f"missing value in column '{col}'", row + 1, col_index, col)
+        bad = ~np.isfinite(x)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise InputError(path, f"non-finite value {x[row]} in column '{col}'", row + 1, col_index, col)
+    time = frame.get_column("time").to_numpy()
+    time_col = frame.columns.index("time") + 1
+    steps = np.diff(time)
+    if steps.size:
+        back = steps <= 0
+        if back.any():
+            row = int(np.flatnonzero(back)[0]) + 1
+            raise InputError(path, f"time not strictly increasing at {time[row]}", row + 1, time_col, "time")
+        dt_s = float((time[-1] - time[0]) / (time.size - 1))
+        off = np.abs(steps - dt_s) > UNIFORM_RTOL * dt_s
+        if off.any():
+            row = int(np.flatnonzero(off)[0]) + 1
+            raise InputError(
+                path,
+                f"time not uniform: step {steps[row - 1]:.9g} s, expected {dt_s:.9g} s",
+                row + 1,
+                time_col,
+                "time",
+            )
+    else:
+        dt_s = 1.0
+    return ActivationLog(frame, dt_s, Path(path) if path is not None else None)
+
+
+def as_log(log: ActivationLog | pl.DataFrame) -> ActivationLog:
+    """Accept a validated log or a bare polars table (validated here)."""
+    return log if isinstance(log, ActivationLog) else validate_frame(log)
+
+
+def write_log(frame: pl.DataFrame, path: str | Path) -> None:
+    """Write a log by suffix: ``.parquet`` (default), Arrow IPC file (``.arrow``/``.ipc``/``.feather``), stream (``.arrows``) or ``.csv``."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        frame.write_csv(path)
+    elif suffix == ".arrows":
+        import pyarrow.ipc as ipc
+
+        table = frame.to_arrow()
+        with ipc.new_stream(str(path), table.schema) as writer:
+            writer.write_table(table)
+    elif suffix in IPC_SUFFIXES:
+        frame.write_ipc(path)
+    else:
+        frame.write_parquet(path)

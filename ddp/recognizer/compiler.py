@@ -1,0 +1,193 @@
+"""Chronicles -> ASP: the generated part of the program clingo runs.
+
+The static rules live in ``asp/qualitative.lp`` and ``asp/chronicles.lp``. For each
+chronicle this module writes what is particular to it: which segments each point may sit
+in (``adm``), which segment boundaries a pair of consecutive points may straddle
+(``same``), the metric bounds (``within``) and the bindings of its variables (``bind``).
+``docs/asp-encoding.md`` explains the encoding and why it grounds in linear size.
+
+Gestalts are first reduced to conditions on single points and on consecutive pairs:
+``hi(b)[pi, pj]`` puts every point from ``pi`` to ``pj`` in one valid H run of ``b``, so it
+is the same as "``pk`` and ``pk+1`` share an H run of ``b``" for ``i <= k < j``; likewise
+``rise(b)[pi, pj]`` puts ``pi`` in the L run a rising edge leaves, ``pj`` in the H run it
+reaches, and every point between in that edge's span.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+from ddp.recognizer.language import Chronicle, ChronicleSet
+from ddp.recognizer.qualitative import TickParams
+
+ASP_DIR = Path(__file__).with_name("asp")
+STATIC_FILES = ("qualitative.lp", "chronicles.lp")
+
+# Unary condition on a point -> (atom, kind) of qualitative.lp.
+_UNARY_ATOM = {"h": "key", "l": "key", "rs": "key", "fs": "key", "rl": "part", "rh": "part", "fh": "part", "fl": "part"}
+
+
+@cache
+def static_program() -> str:
+    """The chronicle-independent rules."""
+    return "\n".join((ASP_DIR / name).read_text() for name in STATIC_FILES)
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A signal under one parameter set: what qualitative extraction runs on."""
+
+    name: str
+    signal: str
+    params: TickParams
+
+
+@dataclass(frozen=True)
+class CompiledChronicle:
+    chronicle: Chronicle
+    channels: dict[str, Channel]  # signal -> channel
+    bounds: tuple[tuple[int, int, int], ...]  # (i, j, D ticks): p_j - p_i <= D
+    variables: tuple[str, ...]  # the binding's variables, in order (b(...) arguments)
+    rules: str
+
+    @property
+    def name(self) -> str:
+        return self.chronicle.name
+
+    @property
+    def points(self) -> tuple[str, ...]:
+        return self.chronicle.points
+
+    @property
+    def max_min_duration(self) -> int:
+        return max((ch.params.max_min for ch in self.channels.values()), default=1)
+
+
+@dataclass(frozen=True)
+class Program:
+    """The compiled chronicles for one tick period."""
+
+    dt_s: float
+    chronicles: tuple[CompiledChronicle, ...]
+    channels: tuple[Channel, ...]
+
+    def generated(self) -> str:
+        return "\n".join(c.rules for c in self.chronicles)
+
+    def text(self) -> str:
+        """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``."""
+        return static_program() + "\n" + self.generated()
+
+    def channel_names(self) -> dict[tuple[str, TickParams], str]:
+        return {(ch.signal, ch.params): ch.name for ch in self.channels}
+
+    def by_name(self, name: str) -> CompiledChronicle:
+        for c in self.chronicles:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+
+def q(text: str) -> str:
+    """An ASP string constant."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def channels_for(chronicles: ChronicleSet, dt_s: float) -> dict[tuple[str, TickParams], Channel]:
+    """One channel per (signal, parameters) in use; named after the signal, numbered if needed."""
+    keys: dict[tuple[str, TickParams], None] = {}
+    for c in chronicles:
+        for s in c.signals:
+            keys.setdefault((s, c.tick_params(s, dt_s)), None)
+    count: dict[str, int] = {}
+    out = {}
+    for signal, params in keys:
+        count[signal] = count.get(signal, 0) + 1
+        name = signal if count[signal] == 1 else f"{signal}/{count[signal]}"
+        out[(signal, params)] = Channel(name, signal, params)
+    return out
+
+
+def compile_chronicles(chronicles: ChronicleSet, dt_s: float) -> Program:
+    """Compile every chronicle for logs of period ``dt_s``."""
+    chans = channels_for(chronicles, dt_s)
+    compiled = tuple(_compile_one(c, chans, dt_s) for c in chronicles)
+    return Program(dt_s, compiled, tuple(chans.values()))
+
+
+def reduce_gestalts(c: Chronicle) -> tuple[list[dict[tuple[str, str], None]], list[dict[tuple[str, str], None]]]:
+    """Per point the unary conditions ``(signal, kind)``; per pair (k, k+1) the shared keys."""
+    order = {p: i for i, p in enumerate(c.points)}
+    unary: list[dict[tuple[str, str], None]] = [{} for _ in c.points]
+    pair: list[dict[tuple[str, str], None]] = [{} for _ in c.points[:-1]]
+    for g in c.gestalts:
+        i, j = order[g.start], order[g.end]
+        for it in g.items:
+            s = it.signal
+            if it.kind in ("hi", "lo"):
+                key = "h" if it.kind == "hi" else "l"
+                for k in range(i, j + 1):
+                    unary[k][(s, key)] = None
+            else:
+                span, first, second = ("rs", "rl", "rh") if it.kind == "rise" else ("fs", "fh", "fl")
+                key = span
+                unary[i][(s, first)] = None
+                unary[j][(s, second)] = None
+                for k in range(i + 1, j):
+                    unary[k][(s, span)] = None
+            for k in range(i, j):
+                pair[k][(s, key)] = None
+    return unary, pair
+
+
+def _compile_one(c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float) -> CompiledChronicle:
+    name = q(c.name)
+    used = {s: chans[(s, c.tick_params(s, dt_s))] for s in c.signals}
+    order = {p: i for i, p in enumerate(c.points)}
+    unary, pair = reduce_gestalts(c)
+    variables = tuple(dict.fromkeys(v for h in c.holds for v in h.variables))
+    bterm = f"b({', '.join(_var(v) for v in variables)})" if variables else "u"
+    bounds = tuple((order[b.start], order[b.end], b.ticks(dt_s)) for b in c.bounds)
+
+    lines = [f"% --- chronicle {c.name}: points " + " < ".join(f"{p}={i}" for i, p in enumerate(c.points))]
+    for g in c.gestalts:
+        lines.append(f"%   [{g.start}, {g.end}] " + ", ".join(str(it) for it in g.items))
+    for b in c.bounds:
+        lines.append(f"%   within {b.end} - {b.start} <= {b.seconds:g}s")
+    lines.append(f"last({name}, {len(c.points) - 1}).")
+    for i, j, d in bounds:
+        lines.append(f"within({name}, {i}, {j}, {d}).   % {c.points[j]} - {c.points[i]} <= {d} ticks")
+    if variables or c.holds:
+        body = ", ".join(f"fint(_, {q(h.predicate)}, {_args(h.args)}, _, _)" for h in c.holds)
+        lines.append(f"bind({name}, {bterm}) :- {body}.")
+    else:
+        lines.append(f"bind({name}, u).")
+    holds_at: dict[int, list[str]] = {}
+    for h in c.holds:
+        holds_at.setdefault(order[h.point], []).append(f"fin({q(h.predicate)}, {_args(h.args)}, I)")
+    lines.append("% where each point may sit")
+    for k, p in enumerate(c.points):
+        conds = [f"{_UNARY_ATOM[kind]}({q(used[s].name)}, {kind}, _, I)" for s, kind in unary[k]]
+        conds += holds_at.get(k, [])
+        body = ", ".join([f"bind({name}, {bterm})", "seg(I, _, _)", *conds])
+        lines.append(f"adm({name}, {bterm}, {k}, I) :- {body}.   % {p}")
+    lines.append("% which segment boundaries consecutive points may straddle")
+    for k in range(len(c.points) - 1):
+        conds = []
+        for n, (s, kind) in enumerate(pair[k]):
+            ch = q(used[s].name)
+            conds.append(f"key({ch}, {kind}, X{n}, I), key({ch}, {kind}, X{n}, I+1)")
+        body = ", ".join(["seg(I+1, _, _)", *conds])
+        lines.append(f"same({name}, {k}, I) :- {body}.   % {c.points[k]} -> {c.points[k + 1]}")
+    return CompiledChronicle(c, used, bounds, variables, "\n".join(lines) + "\n")
+
+
+def _var(v: str) -> str:
+    return "V_" + v[1:]
+
+
+def _args(args: tuple[str, ...]) -> str:
+    terms = [_var(a) if a.startswith("?") else q(a) for a in args]
+    return "(" + ", ".join(terms) + ("," if len(terms) == 1 else "") + ")"

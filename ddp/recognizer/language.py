@@ -1,0 +1,446 @@
+"""The chronicle language: a lark parser and typed chronicles.
+
+Syntax and meaning are in ``docs/chronicles.md``; the grammar is ``chronicle.lark``. Every
+mistake raises :class:`~ddp.errors.InputError` at ``FILE:LINE:COL`` naming what was
+expected. Parameterized chronicles use ``holds P(?x, c) [at p]`` and ``fact F(?x) at p``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from pathlib import Path
+
+from ddp.errors import InputError
+from ddp.recognizer.qualitative import TickParams
+
+KINDS = ("hi", "lo", "rise", "fall")
+PARAM_KEYS = ("hi", "lo", "tol", "min", "min_hi", "min_lo")
+_DURATION = re.compile(r"^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(s|ms)$")
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+@dataclass(frozen=True)
+class SignalParams:
+    """A signal's parameters as written: thresholds, tolerance, minimum durations (s).
+
+    ``None`` minimum durations mean one tick (the spec's default).
+    """
+
+    hi: float = 0.8
+    lo: float = 0.2
+    min_hi_s: float | None = None
+    min_lo_s: float | None = None
+    tol: float = 0.05
+
+    def ticks(self, dt_s: float) -> TickParams:
+        """The parameters with durations converted to ticks: ``round(d / dt)``, at least 1."""
+
+        def conv(d: float | None) -> int:
+            return 1 if d is None else max(1, round(d / dt_s))
+
+        return TickParams(self.hi, self.lo, conv(self.min_hi_s), conv(self.min_lo_s), self.tol)
+
+
+@dataclass(frozen=True)
+class Item:
+    """A qualitative activation of a gestalt: ``hi(S)``, ``lo(S)``, ``rise(S)``, ``fall(S)``."""
+
+    kind: str
+    signal: str
+
+    def __str__(self) -> str:
+        return f"{self.kind}({self.signal})"
+
+
+@dataclass(frozen=True)
+class Gestalt:
+    """``AG(items)[start, end]`` over two of the chronicle's points."""
+
+    start: str
+    end: str
+    items: tuple[Item, ...]
+
+
+@dataclass(frozen=True)
+class Bound:
+    """``within end - start <= seconds``."""
+
+    start: str
+    end: str
+    seconds: float
+
+    def ticks(self, dt_s: float) -> int:
+        return round(self.seconds / dt_s)
+
+
+@dataclass(frozen=True)
+class Holds:
+    """``holds P(args) at point``: a belief-base fact holding at the point's tick."""
+
+    predicate: str
+    args: tuple[str, ...]
+    point: str
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return tuple(a for a in self.args if a.startswith("?"))
+
+
+@dataclass(frozen=True)
+class Chronicle:
+    """A defining chronicle: strictly increasing points, gestalts, bounds and its fact."""
+
+    name: str
+    points: tuple[str, ...]
+    gestalts: tuple[Gestalt, ...]
+    bounds: tuple[Bound, ...] = ()
+    fact: str = ""
+    fact_args: tuple[str, ...] = ()
+    fact_point: str | None = None
+    trigger: Item | None = None
+    holds: tuple[Holds, ...] = ()
+    params: dict[str, SignalParams] = field(default_factory=dict, compare=False)
+    path: Path | None = field(default=None, compare=False)
+    line: int = field(default=1, compare=False)
+
+    @property
+    def signals(self) -> list[str]:
+        """Signals the gestalts use, in order of first use."""
+        seen: dict[str, None] = {}
+        for g in self.gestalts:
+            for it in g.items:
+                seen.setdefault(it.signal, None)
+        return list(seen)
+
+    @property
+    def recognition_point(self) -> str:
+        return self.points[-1]
+
+    @property
+    def dated_at(self) -> str:
+        """The point that dates the fact (the recognition point unless ``fact … at``)."""
+        return self.fact_point or self.points[-1]
+
+    @property
+    def parameterized(self) -> bool:
+        return bool(self.holds)
+
+    def tick_params(self, signal: str, dt_s: float) -> TickParams:
+        return self.params.get(signal, SignalParams()).ticks(dt_s)
+
+    def max_min_duration(self, dt_s: float) -> int:
+        """The largest minimum run length (ticks) of the signals used: the online delay bound."""
+        return max((self.tick_params(s, dt_s).max_min for s in self.signals), default=1)
+
+
+@dataclass(frozen=True)
+class ChronicleSet:
+    """Chronicles loaded from one or more files; names are unique."""
+
+    chronicles: tuple[Chronicle, ...]
+
+    def __iter__(self) -> Iterator[Chronicle]:
+        return iter(self.chronicles)
+
+    def __len__(self) -> int:
+        return len(self.chronicles)
+
+    def __getitem__(self, name: str) -> Chronicle:
+        for c in self.chronicles:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+    @property
+    def names(self) -> list[str]:
+        return [c.name for c in self.chronicles]
+
+    @property
+    def signals(self) -> list[str]:
+        seen: dict[str, None] = {}
+        for c in self.chronicles:
+            for s in c.signals:
+                seen.setdefault(s, None)
+        return list(seen)
+
+    def max_min_duration(self, dt_s: float) -> int:
+        return max((c.max_min_duration(dt_s) for c in self.chronicles), default=1)
+
+
+@lru_cache(maxsize=1)
+def _parser():
+    from lark import Lark
+
+    grammar = (Path(__file__).with_name("chronicle.lark")).read_text()
+    return Lark(grammar, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+
+
+_EXPECTED_NAMES = {
+    "NAME": "a name",
+    "VAR": "a variable (?x)",
+    "VALUE": "a number or duration",
+    "_NL": "end of line",
+    "LSQB": "'['",
+    "RSQB": "']'",
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "COMMA": "','",
+    "LESSTHAN": "'<'",
+    "MINUS": "'-'",
+    "EQUAL": "'='",
+    "$END": "end of file",
+}
+
+
+def _describe(expected: Iterable[str]) -> str:
+    words = []
+    for name in sorted(set(expected)):
+        if name in _EXPECTED_NAMES:
+            words.append(_EXPECTED_NAMES[name])
+        elif name.isupper() and not name.startswith("_"):
+            words.append(f"'{name.lower()}'")
+        else:
+            words.append(name.lower())
+    return ", ".join(dict.fromkeys(words)) or "something else"
+
+
+def parse_text(text: str, path: str | Path | None = None) -> list[Chronicle]:
+    """Parse one file's text into chronicles (signal settings resolved); InputError on errors."""
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+    if not text.endswith("\n"):
+        text += "\n"
+    try:
+        tree = _parser().parse(text)
+    except UnexpectedToken as exc:
+        tok = exc.token
+        shown = "end of line" if tok.type == "_NL" else ("end of file" if tok.type == "$END" else repr(str(tok)))
+        raise InputError(
+            path, f"unexpected {shown}; expected {_describe(exc.accepts or exc.expected)}", exc.line, exc.column
+        ) from None
+    except UnexpectedCharacters as exc:
+        raise InputError(
+            path,
+            f"unexpected character {text[exc.pos_in_stream]!r}; expected {_describe(exc.allowed or [])}",
+            exc.line,
+            exc.column,
+        ) from None
+    except UnexpectedEOF as exc:
+        lines = text.splitlines()
+        raise InputError(
+            path, f"unexpected end of file; expected {_describe(exc.expected)}", len(lines), len(lines[-1]) + 1
+        ) from None
+    except UnexpectedInput as exc:  # pragma: no cover - other lark errors
+        raise InputError(path, str(exc), getattr(exc, "line", 1), getattr(exc, "column", 1)) from None
+    return _Builder(path).build(tree)
+
+
+def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
+    """Load ``.chr`` files; chronicle names must be unique across all of them."""
+    out: list[Chronicle] = []
+    seen: dict[str, Chronicle] = {}
+    for p in paths:
+        p = Path(p)
+        try:
+            text = p.read_text()
+        except FileNotFoundError:
+            raise InputError(p, "no such file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(p, f"cannot read: {exc}") from None
+        for c in parse_text(text, p):
+            if c.name in seen:
+                first = seen[c.name]
+                raise InputError(
+                    p, f"chronicle '{c.name}' already defined at {first.path}:{first.line}", c.line, 1
+                )
+            seen[c.name] = c
+            out.append(c)
+    return ChronicleSet(tuple(out))
+
+
+def parse_duration(text: str, path, line: int, col: int) -> float:
+    """``0.3s`` or ``250ms`` -> seconds; InputError otherwise."""
+    m = _DURATION.match(text)
+    if not m:
+        raise InputError(path, f"bad duration '{text}': expected a number with unit s or ms (0.3s, 250ms)", line, col)
+    value = float(m.group(1) + (m.group(2) or ""))
+    return value / 1000.0 if m.group(3) == "ms" else value
+
+
+class _Builder:
+    """Tree -> chronicles, with the semantic checks (points, keys, variables)."""
+
+    def __init__(self, path) -> None:
+        self.path = path
+
+    def err(self, message: str, node) -> InputError:
+        meta = getattr(node, "meta", None)
+        line = getattr(node, "line", None) or (meta.line if meta is not None and not meta.empty else 1)
+        col = getattr(node, "column", None) or (meta.column if meta is not None and not meta.empty else 1)
+        return InputError(self.path, message, line, col)
+
+    def build(self, tree) -> list[Chronicle]:
+        defaults: dict[str, float | None] = {}
+        per_signal: dict[str, dict[str, float | None]] = {}
+        chronicles = []
+        names: dict[str, int] = {}
+        for stmt in tree.children:
+            if stmt.data == "signal":
+                name_tok, *settings = stmt.children
+                target = defaults if str(name_tok) == "default" else per_signal.setdefault(str(name_tok), {})
+                target.update(self.settings(settings))
+            else:
+                c = self.chronicle(stmt)
+                if c.name in names:
+                    raise self.err(f"chronicle '{c.name}' already defined at line {names[c.name]}", stmt.children[0])
+                names[c.name] = c.line
+                chronicles.append(c)
+        for sig, values in per_signal.items():
+            try:
+                _make_params({**defaults, **values})
+            except ValueError as exc:
+                raise InputError(self.path, f"signal {sig}: {exc}", 1, 1) from None
+        out = []
+        for c in chronicles:
+            params = {}
+            for s in {*c.signals, *per_signal}:
+                try:
+                    params[s] = _make_params({**defaults, **per_signal.get(s, {})})
+                except ValueError as exc:
+                    raise InputError(self.path, f"signal {s}: {exc}", c.line, 1) from None
+            out.append(replace(c, params=params))
+        return out
+
+    def settings(self, nodes) -> dict[str, float | None]:
+        got: dict[str, float | None] = {}
+        for node in nodes:
+            key_tok, val_tok = node.children
+            key, val = str(key_tok), str(val_tok)
+            if key not in PARAM_KEYS:
+                raise self.err(f"unknown key '{key}'; expected one of {', '.join(PARAM_KEYS)}", key_tok)
+            if key in ("hi", "lo", "tol"):
+                if not _NUMBER.match(val):
+                    raise self.err(f"bad number '{val}' for {key}", val_tok)
+                number = float(val)
+                if not math.isfinite(number) or number < 0 and key == "tol":
+                    raise self.err(f"bad value '{val}' for {key}", val_tok)
+                got[key] = number
+            else:
+                seconds = parse_duration(val, self.path, val_tok.line, val_tok.column)
+                if seconds <= 0:
+                    raise self.err(f"bad duration '{val}' for {key}: must be positive", val_tok)
+                keys = ("min_hi", "min_lo") if key == "min" else (key,)
+                for k in keys:
+                    got[k] = seconds
+        return got
+
+    def chronicle(self, node) -> Chronicle:
+        name_tok, *body = node.children
+        name = str(name_tok)
+        points: tuple[str, ...] | None = None
+        gestalts, bounds, holds = [], [], []
+        fact, fact_args, fact_point, trigger = name, (), None, None
+        fact_node = None
+        for stmt in body:
+            if stmt.data == "points":
+                if points is not None:
+                    raise self.err("second 'points' statement; a chronicle has exactly one", stmt)
+                toks = stmt.children
+                points = tuple(str(t) for t in toks)
+                for i, t in enumerate(toks):
+                    if str(t) in points[:i]:
+                        raise self.err(f"point '{t}' declared twice", t)
+        if points is None:
+            raise self.err(f"chronicle '{name}' has no 'points' statement (expected 'points P0 < P1 < …')", name_tok)
+        order = {p: i for i, p in enumerate(points)}
+
+        def point(tok) -> str:
+            if str(tok) not in order:
+                raise self.err(f"undeclared point '{tok}'; declared: {', '.join(points)}", tok)
+            return str(tok)
+
+        def ordered(a_tok, b_tok, what: str) -> tuple[str, str]:
+            a, b = point(a_tok), point(b_tok)
+            if order[a] >= order[b]:
+                raise self.err(f"{what} [{a}, {b}] goes backwards: '{a}' must come before '{b}'", a_tok)
+            return a, b
+
+        items_seen: set[Item] = set()
+        trigger_node = None
+        for stmt in body:
+            kind = stmt.data
+            if kind == "gestalt":
+                a_tok, b_tok, *items = stmt.children
+                a, b = ordered(a_tok, b_tok, "interval")
+                its = tuple(self.item(i) for i in items)
+                items_seen.update(its)
+                gestalts.append(Gestalt(a, b, its))
+            elif kind == "within":
+                b_tok, a_tok, d_tok = stmt.children
+                a, b = point(a_tok), point(b_tok)
+                if order[a] >= order[b]:
+                    raise self.err(f"within {b} - {a} goes backwards: '{a}' must come before '{b}'", b_tok)
+                seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
+                bounds.append(Bound(a, b, seconds))
+            elif kind == "trigger":
+                trigger = self.item(stmt.children[0])
+                trigger_node = stmt
+            elif kind == "fact":
+                if fact_node is not None:
+                    raise self.err("second 'fact' statement; a chronicle yields one fact", stmt)
+                fact_node = stmt
+                fact = str(stmt.children[0])
+                for child in stmt.children[1:]:
+                    if hasattr(child, "data"):
+                        fact_args = self.args(child)
+                    else:
+                        fact_point = point(child)
+            elif kind == "holds":
+                pred = str(stmt.children[0])
+                args = self.args(stmt.children[1])
+                at = point(stmt.children[2]) if len(stmt.children) > 2 else points[-1]
+                holds.append(Holds(pred, args, at))
+        if len(points) < 2:
+            raise self.err(f"chronicle '{name}' needs at least two points", name_tok)
+        if not gestalts:
+            raise self.err(f"chronicle '{name}' has no gestalt (expected '[P, Q] hi(S), …')", name_tok)
+        if trigger is not None and trigger not in items_seen:
+            raise self.err(f"trigger {trigger} is not one of the chronicle's qualitative activations", trigger_node)
+        bound_vars = {v for h in holds for v in h.variables}
+        for a in fact_args:
+            if a.startswith("?") and a not in bound_vars:
+                raise self.err(f"fact variable '{a}' is not bound by any 'holds' statement", fact_node)
+        return Chronicle(
+            name=name,
+            points=points,
+            gestalts=tuple(gestalts),
+            bounds=tuple(bounds),
+            fact=fact,
+            fact_args=fact_args,
+            fact_point=fact_point,
+            trigger=trigger,
+            holds=tuple(holds),
+            path=Path(self.path) if self.path is not None else None,
+            line=name_tok.line,
+        )
+
+    def item(self, node) -> Item:
+        kind_tok, sig_tok = node.children
+        if str(kind_tok) not in KINDS:
+            raise self.err(f"unknown qualitative activation '{kind_tok}'; expected hi, lo, rise or fall", kind_tok)
+        return Item(str(kind_tok), str(sig_tok))
+
+    def args(self, node) -> tuple[str, ...]:
+        return tuple(str(t.children[0]) for t in node.children)
+
+
+def _make_params(values: dict[str, float | None]) -> SignalParams:
+    p = SignalParams(**{k: v for k, v in values.items() if k in ("hi", "lo", "tol")})
+    p = replace(p, min_hi_s=values.get("min_hi"), min_lo_s=values.get("min_lo"))
+    if not 0 <= p.lo < p.hi:
+        raise ValueError(f"thresholds need 0 <= lo < hi (lo={p.lo}, hi={p.hi})")
+    return p

@@ -1,0 +1,2 @@
+class OnlineRecognizer:  # placeholder
+    pass
