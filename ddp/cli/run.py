@@ -1,0 +1,114 @@
+"""``ddp run SCENARIO``: run a scenario headless in the simulator (closed loop)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+
+def _plot_activations(frame, path: Path, title: str) -> None:  # noqa: ANN001
+    try:
+        from ddp.recognizer.plot import plot_activations
+    except ImportError:
+        from ddp.sim.render import plot_activations_simple
+
+        plot_activations_simple(frame, path, title=title)
+        return
+    plot_activations(frame, path, title=title)
+
+
+@click.command(name="run")
+@click.argument("scenario", type=click.Path(path_type=Path))
+@click.option(
+    "--seconds", type=float, default=None, help="Simulated seconds (default: the scenario's)."
+)
+@click.option("--seed", type=int, default=None, help="Random seed (default: the scenario's).")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Run directory (default: runs/<scenario>-seed<N>/).",
+)
+@click.option("--no-plots", is_flag=True, help="Skip the activation and trajectory pictures.")
+@click.option("--gif", is_flag=True, help="Also write an animated trajectory.gif.")
+@click.option("--json", "as_json", is_flag=True, help="Print run.json to stdout.")
+@click.option("--quiet", is_flag=True, help="No progress bar, no event lines.")
+def run(
+    scenario: Path,
+    seconds: float | None,
+    seed: int | None,
+    out: Path | None,
+    no_plots: bool,
+    gif: bool,
+    as_json: bool,
+    quiet: bool,
+) -> int:
+    """Run SCENARIO (a folder with scenario.toml) and write its run directory.
+
+    Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
+    --no-plots) activations.png and trajectory.png. Events (recognitions, plans) are
+    printed to stderr as they happen.
+    """
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from ddp.scenario import build, default_run_dir, load_scenario, write_run_json
+
+    console = Console(stderr=True)
+    sc = load_scenario(scenario)
+    seed_ = sc.seed if seed is None else seed
+    secs = sc.seconds if seconds is None else seconds
+    run_dir = out if out is not None else default_run_dir(sc, seed_)
+
+    def on_event(event: dict) -> None:
+        if quiet:
+            return
+        what = event.get("fact") or event.get("action") or event.get("message") or ""
+        console.print(f"[dim]{event.get('time', 0.0):7.2f}s[/dim] {event.get('event', '?')} {what}")
+
+    parts = build(sc, seed_, run_dir, on_event=on_event)
+    for warning in parts.warnings:
+        console.print(f"[yellow]warning:[/yellow] {warning}")
+    show = not quiet and sys.stderr.isatty()
+    if show:
+        with Progress(
+            TextColumn(f"{sc.name} seed {seed_}"),
+            BarColumn(),
+            TextColumn("{task.fields[sim]:.1f} s sim"),
+            TimeRemainingColumn(),
+            console=console,
+            transient=True,
+        ) as bar:
+            task = bar.add_task("run", total=round(secs * 40), sim=0.0)
+            result = parts.loop.run(
+                secs, progress=lambda k, n: bar.update(task, completed=k, sim=k / 40)
+            )
+    else:
+        result = parts.loop.run(secs)
+    meta = write_run_json(parts, seed_, result)
+    if not no_plots:
+        import polars as pl
+
+        from ddp.sim.render import animate, plot_trajectory
+
+        act = pl.read_parquet(run_dir / "activations.parquet")
+        truth = pl.read_parquet(run_dir / "truth.parquet")
+        _plot_activations(act, run_dir / "activations.png", f"{sc.name}, seed {seed_}")
+        plot_trajectory(
+            parts.world.arena, truth, run_dir / "trajectory.png", f"{sc.name}, seed {seed_}"
+        )
+        if gif:
+            animate(parts.world.arena, truth, run_dir / "trajectory.gif")
+    if as_json:
+        click.echo(json.dumps(meta, indent=2))
+    elif not quiet:
+        s = meta["summary"]
+        console.print(
+            f"{result.status}: {result.time_s:.1f} s simulated, final region "
+            f"{s['final_region']}, recognized: {', '.join(s['recognized']) or 'nothing'}"
+        )
+        console.print(f"run directory: {run_dir}")
+    return 130 if result.status == "interrupted" else 0

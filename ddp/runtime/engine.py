@@ -1,0 +1,155 @@
+"""The DD engine: percepts → forces → activation dynamics → targets → mixer → command.
+
+State lives in numpy arrays aligned with ``behavior_names``; a tick evaluates each
+behavior's two forces (plain float arithmetic), then integrates all activations in a
+handful of array operations, and mixes the LLB targets (eq. 5).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any, Protocol
+
+import numpy as np
+
+from ddp.runtime.activation import Dynamics, activation_rate, euler_step
+from ddp.runtime.behavior import Behavior, BehaviorDefinitionError, LowLevelBehavior
+from ddp.runtime.mixer import STOP_EPSILON, MotorController, mix
+from ddp.sim.world import DT_S, Command
+
+
+class Perception(Protocol):
+    """Sensor filters: turns one tick of readings into the percepts behaviors read."""
+
+    def update(self, readings: Any) -> Any: ...
+
+
+class _Guarded(dict):
+    """Activations restricted to what a behavior declared in ``reads`` (first tick only)."""
+
+    def __init__(self, owner: str, allowed: set[str], values: Mapping[str, float]) -> None:
+        super().__init__(values)
+        self.owner = owner
+        self.allowed = allowed
+
+    def __getitem__(self, key: str) -> float:
+        if key not in self.allowed:
+            raise BehaviorDefinitionError(
+                f"{self.owner} reads the activation of {key} without listing it in 'reads'"
+            )
+        return super().__getitem__(key)
+
+
+def check_inventory(behaviors: Sequence[Behavior]) -> None:
+    """Names unique; every read names a behavior of the same or a higher level."""
+    levels: dict[str, int] = {}
+    for b in behaviors:
+        if b.name in levels:
+            raise BehaviorDefinitionError(f"duplicate behavior name '{b.name}'")
+        if b.level < 0:
+            raise BehaviorDefinitionError(f"{b.name}: level must be >= 0")
+        if b.level == 0 and not isinstance(b, LowLevelBehavior):
+            raise BehaviorDefinitionError(f"{b.name}: level 0 behaviors must be LLBs with a target")
+        levels[b.name] = b.level
+    for b in behaviors:
+        for r in b.reads:
+            if r not in levels:
+                raise BehaviorDefinitionError(f"{b.name} reads unknown behavior '{r}'")
+            if levels[r] < b.level:
+                raise BehaviorDefinitionError(
+                    f"{r} (level {levels[r]}) may not modulate {b.name} (level {b.level}): "
+                    "a behavior modulates only behaviors of the same or a lower level"
+                )
+
+
+class Engine:
+    """Runs a behavior inventory at a fixed step."""
+
+    def __init__(
+        self,
+        behaviors: Sequence[Behavior],
+        perception: Perception | None = None,
+        dt_s: float = DT_S,
+        dynamics: Dynamics | None = None,
+        motor: MotorController | None = None,
+        epsilon: float = STOP_EPSILON,
+    ) -> None:
+        check_inventory(behaviors)
+        self.behaviors = list(behaviors)
+        self.perception = perception
+        self.dt_s = dt_s
+        self.dynamics = dynamics or Dynamics()
+        self.motor = motor or MotorController()
+        self.epsilon = epsilon
+        self.behavior_names = [b.name for b in self.behaviors]
+        self.levels = np.array([b.level for b in self.behaviors])
+        self.llb_mask = self.levels == 0
+        self.llb_index = np.flatnonzero(self.llb_mask)
+        self.llbs: list[LowLevelBehavior] = [self.behaviors[i] for i in self.llb_index]  # type: ignore[misc]
+        self.timescale = np.array(
+            [
+                b.timescale
+                if b.timescale is not None
+                else (1.0 if b.level == 0 else self.dynamics.hlb_timescale)
+                for b in self.behaviors
+            ]
+        )
+        self.activations = np.array([b.initial for b in self.behaviors], dtype=float)
+        self.on = np.zeros(len(self.behaviors))
+        self.off = np.zeros(len(self.behaviors))
+        self.targets = np.zeros((len(self.llbs), 2))
+        self.reference = np.zeros(2)  # RobotDirection (rad), RobotVelocity (m/s)
+        self.influence: np.ndarray | None = None
+        self.percepts: Any = None
+        self._checked = False
+        self._on_fns = [b.on_force for b in self.behaviors]
+        self._off_fns = [b.off_force for b in self.behaviors]
+        self._target_fns = [b.target for b in self.llbs]
+
+    def index(self, name: str) -> int:
+        return self.behavior_names.index(name)
+
+    def activation(self, name: str) -> float:
+        return float(self.activations[self.behavior_names.index(name)])
+
+    def set_influence(self, column: np.ndarray | None) -> None:
+        """Operator influence I_b (1/s) aligned with ``behavior_names``; None = no operator."""
+        if column is None:
+            self.influence = None
+            return
+        col = np.asarray(column, dtype=float)
+        if col.shape != (len(self.behaviors),):
+            raise ValueError(
+                f"influence column has shape {col.shape}, expected ({len(self.behaviors)},)"
+            )
+        self.influence = None if not col.any() else col
+
+    def step(self, readings: Any) -> Command:
+        """One tick: update percepts and activations, mix targets, return the command."""
+        p = self.perception.update(readings) if self.perception is not None else readings
+        self.percepts = p
+        names = self.behavior_names
+        a = dict(zip(names, self.activations.tolist(), strict=True))
+        on, off, tg = self.on, self.off, self.targets
+        if not self._checked:
+            self._check_reads(p, a)
+        for i, (f_on, f_off) in enumerate(zip(self._on_fns, self._off_fns, strict=True)):
+            on[i] = f_on(p, a)
+            off[i] = f_off(p, a)
+        for j, f_t in enumerate(self._target_fns):
+            tg[j] = f_t(p, a)
+        rate = activation_rate(
+            self.activations, on, off, self.timescale, self.dynamics, self.influence
+        )
+        self.activations = euler_step(self.activations, rate, self.dt_s)
+        self.reference = mix(self.activations[self.llb_index], tg, self.epsilon)
+        return self.motor.command(float(self.reference[0]), float(self.reference[1]))
+
+    def _check_reads(self, p: Any, a: dict[str, float]) -> None:
+        for b in self.behaviors:
+            guarded = _Guarded(b.name, {*b.reads, b.name}, a)
+            b.on_force(p, guarded)
+            b.off_force(p, guarded)
+            if isinstance(b, LowLevelBehavior):
+                b.target(p, guarded)
+        self._checked = True

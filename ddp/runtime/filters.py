@@ -1,0 +1,83 @@
+"""Sensor filters ("virtual sensors", paper Sec. 2): markovian and non-markovian, scalar, cheap.
+
+Each filter keeps its own state and is updated once a tick with ``update(x)``:
+
+- :class:`Smooth` — exponential smoothing with time constant ``tau_s`` (markovian);
+- :class:`SeenWithin` — true if the condition held at some tick of the last ``hold_s``;
+- :class:`HeldFor` — true once the condition has held without a break for ``min_s``;
+- :class:`Counter` — counts rising edges of a condition;
+- :class:`Latch` — set by one condition, reset by another.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Smooth:
+    tau_s: float
+    dt_s: float = 1.0 / 40.0
+    value: float = 0.0
+
+    def update(self, x: float) -> float:
+        k = min(1.0, self.dt_s / self.tau_s) if self.tau_s > 0 else 1.0
+        self.value += k * (x - self.value)
+        return self.value
+
+
+@dataclass
+class SeenWithin:
+    hold_s: float
+    dt_s: float = 1.0 / 40.0
+    _left: int = field(default=0, repr=False)
+
+    def update(self, x: bool) -> bool:
+        if x:
+            self._left = max(1, round(self.hold_s / self.dt_s))
+        elif self._left > 0:
+            self._left -= 1
+        return self._left > 0
+
+    @property
+    def value(self) -> bool:
+        return self._left > 0
+
+
+@dataclass
+class HeldFor:
+    min_s: float
+    dt_s: float = 1.0 / 40.0
+    ticks: int = 0
+
+    def update(self, x: bool) -> bool:
+        self.ticks = self.ticks + 1 if x else 0
+        return self.ticks * self.dt_s >= self.min_s - 1e-9
+
+    @property
+    def held_s(self) -> float:
+        return self.ticks * self.dt_s
+
+
+@dataclass
+class Counter:
+    count: int = 0
+    _last: bool = False
+
+    def update(self, x: bool) -> int:
+        if x and not self._last:
+            self.count += 1
+        self._last = bool(x)
+        return self.count
+
+
+@dataclass
+class Latch:
+    value: bool = False
+
+    def update(self, set_: bool, reset: bool) -> bool:
+        if reset:
+            self.value = False
+        elif set_:
+            self.value = True
+        return self.value

@@ -1,0 +1,199 @@
+"""The closed loop: world, DD engine, recorder and hooks at 40 Hz.
+
+Each tick, in order: sense → engine step (percepts, activations, mixer) → physics step →
+ground truth → record → hooks (``hook.on_tick(tick, time_s, state)``, in registration
+order). Hooks are the online recognizer, localization, the executor; they may set the
+engine's influence (``state.engine.set_influence``), emit events to ``facts.jsonl``
+(``state.emit``) and ask the loop to stop (``state.request_stop(reason)``).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from ddp.runtime.engine import Engine
+from ddp.runtime.recorder import Recorder
+from ddp.sim.world import Pose, Readings, Truth, World
+
+
+class Hook(Protocol):
+    """Called every tick after the world and the engine have advanced.
+
+    Optional methods: ``on_start(state)`` before the first tick and ``on_finish(state)``
+    after the last (also after an interruption).
+    """
+
+    def on_tick(self, tick: int, time_s: float, state: LoopState) -> None: ...
+
+
+class EventLog:
+    """``facts.jsonl``: one JSON object a line, written and flushed as events happen."""
+
+    def __init__(self, path: Path | None) -> None:
+        self.path = path
+        self._f = open(path, "w", encoding="utf-8") if path is not None else None  # noqa: SIM115
+        self.events: list[dict] = []
+
+    def write(self, event: dict) -> None:
+        self.events.append(event)
+        if self._f is not None:
+            self._f.write(json.dumps(event, sort_keys=False) + "\n")
+            self._f.flush()
+
+    def close(self) -> None:
+        if self._f is not None:
+            self._f.close()
+            self._f = None
+
+
+@dataclass
+class LoopState:
+    """What hooks see: the current tick's data and the running parts."""
+
+    engine: Engine
+    world: World
+    events: EventLog
+    run_dir: Path | None = None
+    scenario: Any = None
+    tick: int = 0
+    time_s: float = 0.0
+    truth: Truth | None = None
+    readings: Readings | None = None
+    stop_reason: str | None = None
+    on_event: Callable[[dict], None] | None = None
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def activations(self) -> np.ndarray:
+        return self.engine.activations
+
+    @property
+    def behavior_names(self) -> list[str]:
+        return self.engine.behavior_names
+
+    @property
+    def odometry_pose(self) -> Pose:
+        return self.world.odometry()
+
+    def request_stop(self, reason: str) -> None:
+        if self.stop_reason is None:
+            self.stop_reason = reason
+
+    def emit(self, event: dict) -> None:
+        """Append an event (a JSON-able dict with at least "time" and "event") to facts.jsonl."""
+        self.events.write(event)
+        if self.on_event is not None:
+            self.on_event(event)
+
+
+@dataclass(frozen=True)
+class LoopResult:
+    ticks: int
+    time_s: float
+    status: str  # "completed", "stopped" (a hook asked), "interrupted"
+    stop_reason: str | None
+    timings_s: dict[str, float]
+
+
+PHASES = ("physics", "laser", "engine", "recording", "hooks")
+
+
+class ClosedLoop:
+    """Runs a world and an engine together; optional recorder and hooks."""
+
+    def __init__(
+        self,
+        world: World,
+        engine: Engine,
+        recorder: Recorder | None = None,
+        hooks: Iterable[Hook] = (),
+        events: EventLog | None = None,
+        run_dir: Path | None = None,
+        scenario: Any = None,
+        clock: Callable[[], float] | None = None,
+    ) -> None:
+        self.world = world
+        self.engine = engine
+        self.recorder = recorder
+        self.hooks = list(hooks)
+        self.state = LoopState(engine, world, events or EventLog(None), run_dir, scenario)
+        self.clock = clock
+
+    def add_hook(self, hook: Hook) -> None:
+        self.hooks.append(hook)
+
+    def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> LoopResult:
+        """Run for ``seconds`` of simulated time (or until a hook requests a stop)."""
+        n = round(seconds / self.world.dt_s)
+        st = self.state
+        world, engine, rec = self.world, self.engine, self.recorder
+        timings = dict.fromkeys(PHASES, 0.0)
+        clock = self.clock
+        st.truth = world.truth()
+        if rec is not None:
+            rec.record(0.0, engine.activations, st.truth, world.odometry())
+        for hook in self.hooks:
+            start = getattr(hook, "on_start", None)
+            if start is not None:
+                start(st)
+        status = "completed"
+        tick = 0
+        hooks = [h.on_tick for h in self.hooks]
+        try:
+            for tick in range(1, n + 1):
+                if clock is None:
+                    readings = world.sense()
+                    command = engine.step(readings)
+                    world.step(command)
+                    truth = world.truth()
+                    time_s = tick * world.dt_s
+                    st.tick, st.time_s, st.truth, st.readings = tick, time_s, truth, readings
+                    if rec is not None:
+                        rec.record(time_s, engine.activations, truth, world.odometry())
+                    for on_tick in hooks:
+                        on_tick(tick, time_s, st)
+                else:
+                    t0 = clock()
+                    readings = world.sense()
+                    t1 = clock()
+                    command = engine.step(readings)
+                    t2 = clock()
+                    world.step(command)
+                    truth = world.truth()
+                    t3 = clock()
+                    time_s = tick * world.dt_s
+                    st.tick, st.time_s, st.truth, st.readings = tick, time_s, truth, readings
+                    if rec is not None:
+                        rec.record(time_s, engine.activations, truth, world.odometry())
+                    t4 = clock()
+                    for on_tick in hooks:
+                        on_tick(tick, time_s, st)
+                    t5 = clock()
+                    timings["laser"] += t1 - t0
+                    timings["engine"] += t2 - t1
+                    timings["physics"] += t3 - t2
+                    timings["recording"] += t4 - t3
+                    timings["hooks"] += t5 - t4
+                if progress is not None and tick % 40 == 0:
+                    progress(tick, n)
+                if st.stop_reason is not None:
+                    status = "stopped"
+                    break
+        except KeyboardInterrupt:
+            status = "interrupted"
+            st.stop_reason = st.stop_reason or "interrupted"
+        finally:
+            for hook in self.hooks:
+                finish = getattr(hook, "on_finish", None)
+                if finish is not None:
+                    finish(st)
+            if rec is not None:
+                rec.close(to_parquet=True)
+            st.events.close()
+        return LoopResult(st.tick, st.time_s, status, st.stop_reason, timings)

@@ -1,0 +1,36 @@
+"""The mixer (paper eq. 5) and the motor controller that turns references into (v, ω).
+
+``r = (Σ_b α_b t_b + ε t_stop) / (Σ_b α_b + ε)`` over the LLBs. The ε-weighted stop
+target (direction 0, velocity 0) makes the mixer safe when every activation is near zero:
+the robot then stops instead of dividing by zero; with any LLB clearly active, ε is
+negligible (ε = 1e-3 against activations of order 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ddp.sim.world import Command
+
+STOP_EPSILON = 1e-3
+
+
+def mix(alpha: np.ndarray, targets: np.ndarray, epsilon: float = STOP_EPSILON) -> np.ndarray:
+    """Blend LLB targets (rows: behaviors, columns: references) by activation."""
+    total = float(alpha.sum()) + epsilon
+    return (alpha @ targets) / total
+
+
+@dataclass(frozen=True)
+class MotorController:
+    """RobotDirection (rad, relative to heading) and RobotVelocity (m/s) to a (v, ω) command."""
+
+    turn_gain_per_s: float = 2.0
+    max_turn_rad_s: float = 1.2
+
+    def command(self, direction_rad: float, velocity_m_s: float) -> Command:
+        w = self.turn_gain_per_s * direction_rad
+        w = min(max(w, -self.max_turn_rad_s), self.max_turn_rad_s)
+        return Command(velocity_m_s, w)

@@ -1,0 +1,282 @@
+"""Sensor filters of the office behaviors: walls, obstacles, corridor, doors.
+
+One :class:`OfficePerception` per robot turns each tick's readings into an
+:class:`OfficePercepts` record. The laser is processed in a few numpy operations; the
+door detector looks for an opening whose two jambs are 0.6-1.3 m apart (narrow gaps are
+ignored) and tracks the nearest such door in the odometry frame, so that the behaviors
+can still turn to it and pass it once the laser no longer sees it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ddp.runtime.filters import HeldFor, Latch, SeenWithin, Smooth
+from ddp.sim.robot import RobotSpec
+from ddp.sim.world import Readings, wrap_angle
+
+
+@dataclass(frozen=True)
+class OfficeParams:
+    wall_see_m: float = 0.6  # an IR side range below this sees a wall
+    wall_ref_m: float = 0.4  # wall-following distance (robot side to wall)
+    danger_ahead_m: float = 0.45  # obstacle this close in the swept path: avoid
+    danger_half_width_m: float = 0.33
+    repulse_m: float = 0.7
+    repulse_gain: float = 0.6
+    door_min_m: float = 0.6
+    door_max_m: float = 1.3
+    door_near_m: float = 1.8  # evidence for CloseToDoor within this distance
+    door_abeam_m: float = 0.35  # "on a level with the door": centre this far ahead at most
+    door_memory_s: float = 30.0
+    door_refractory_s: float = 25.0  # a passed door is ignored this long
+    door_passed_hold_s: float = 4.0  # 'just passed a door' lasts this long
+    corridor_max_width_m: float = 2.8
+    wander_tau_s: float = 1.0
+    wander_sigma: float = 0.6
+    stuck_speed_m_s: float = 0.02
+    stuck_s: float = 6.0
+
+
+@dataclass
+class TrackedDoor:
+    cx: float  # centre, odometry frame
+    cy: float
+    nx: float  # unit normal pointing through the door (away from where it was seen)
+    ny: float
+    width_m: float
+    last_seen_tick: int
+    passed: bool = False
+
+
+class OfficePercepts:
+    """Percepts of one tick (attributes; updated in place by OfficePerception)."""
+
+    __slots__ = (
+        "tick",
+        "lf",
+        "lr",
+        "rf",
+        "rr",
+        "left_wall",
+        "left_free",
+        "right_wall",
+        "right_free",
+        "left_seen",
+        "right_seen",
+        "danger",
+        "danger_recent",
+        "front_m",
+        "avoid_dir",
+        "bump_front",
+        "bump_back",
+        "corridor",
+        "door_known",
+        "door_near",
+        "door_bearing",
+        "door_dist",
+        "door_progress",
+        "door_aim",
+        "door_abeam",
+        "door_aligned",
+        "door_passed",
+        "random_direction",
+        "stuck",
+        "ir_range",
+    )
+
+    def __init__(self) -> None:
+        for name in self.__slots__:
+            setattr(self, name, 0.0)
+
+
+class OfficePerception:
+    """Sensor filters for the office behaviors. Deterministic given the seed."""
+
+    def __init__(
+        self,
+        spec: RobotSpec | None = None,
+        params: OfficeParams | None = None,
+        seed: int = 0,
+        dt_s: float = 1.0 / 40.0,
+    ) -> None:
+        self.spec = spec or RobotSpec()
+        self.params = params or OfficeParams()
+        self.dt_s = dt_s
+        self.rng = np.random.default_rng([seed, 7])
+        ang = self.spec.laser_angles()
+        self.cos = np.cos(ang)
+        self.sin = np.sin(ang)
+        self.angles = ang
+        self.front = np.abs(ang) <= math.radians(80)
+        self.left_side = (ang >= math.radians(55)) & (ang <= math.radians(90))
+        self.right_side = (ang <= -math.radians(55)) & (ang >= -math.radians(90))
+        self.ahead = np.abs(ang) <= math.radians(10)
+        p = self.p = OfficePercepts()
+        p.ir_range = self.spec.ir_range_m
+        self.tick = 0
+        self._left = Smooth(0.35, dt_s)
+        self._right = Smooth(0.35, dt_s)
+        self._left_free = Smooth(0.6, dt_s)
+        self._right_free = Smooth(0.6, dt_s)
+        self._danger = SeenWithin(0.3, dt_s)
+        self._corridor = Smooth(0.5, dt_s)
+        self._aligned = HeldFor(0.2, dt_s)
+        self._abeam = Latch()
+        self._stuck = HeldFor(self.params.stuck_s, dt_s)
+        self._near = Smooth(0.2, dt_s)
+        self._passed = SeenWithin(self.params.door_passed_hold_s, dt_s)
+        self.door: TrackedDoor | None = None
+        self.passed_doors: list[tuple[float, float, int]] = []
+        self._wander = 0.0
+
+    # -- per tick ----------------------------------------------------------------------
+    def update(self, r: Readings) -> OfficePercepts:
+        p, q, dt = self.p, self.params, self.dt_s
+        self.tick += 1
+        p.tick = self.tick
+        lf, lr, rf, rr = r.ir_m.tolist()
+        p.lf, p.lr, p.rf, p.rr = lf, lr, rf, rr
+        see = q.wall_see_m
+        p.left_wall = lf < see and lr < see
+        p.right_wall = rf < see and rr < see
+        p.left_seen = self._left.update(1.0 if p.left_wall else 0.0)
+        p.right_seen = self._right.update(1.0 if p.right_wall else 0.0)
+        free = self.spec.ir_range_m - 0.03
+        p.left_free = self._left_free.update(1.0 if (lf >= free and lr >= free) else 0.0)
+        p.right_free = self._right_free.update(1.0 if (rf >= free and rr >= free) else 0.0)
+        b = r.bumpers
+        p.bump_front = b[0] or b[1]
+        p.bump_back = b[2] or b[3]
+
+        rng_m = r.laser_m
+        lx = self.spec.laser_x_m
+        px = rng_m * self.cos  # laser frame
+        py = rng_m * self.sin
+        # obstacles in the swept path ahead
+        in_path = self.front & (np.abs(py) < q.danger_half_width_m) & (px > 0)
+        front = float(px[in_path].min()) if in_path.any() else float(rng_m.max())
+        p.front_m = front
+        danger = front < q.danger_ahead_m or p.bump_front
+        p.danger = danger
+        p.danger_recent = self._danger.update(danger)
+        # repulsion: beams closer than repulse_m push the direction away
+        w = np.clip((q.repulse_m - rng_m) / q.repulse_m, 0.0, None)
+        w *= self.front
+        rx = 1.0 - float(w @ self.cos) * q.repulse_gain
+        ry = -float(w @ self.sin) * q.repulse_gain
+        p.avoid_dir = max(-1.2, min(1.2, math.atan2(ry, rx)))
+        # corridor: narrow free space across, open ahead
+        lat_l = float(np.median(py[self.left_side]))
+        lat_r = float(-np.median(py[self.right_side]))
+        ahead = float(rng_m[self.ahead].min())
+        corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
+        p.corridor = self._corridor.update(1.0 if corr else 0.0)
+
+        self._update_door(r, rng_m, px + lx, py)
+        self._wander += -self._wander * dt / q.wander_tau_s + q.wander_sigma * math.sqrt(
+            dt
+        ) * float(self.rng.standard_normal())
+        p.random_direction = max(-1.0, min(1.0, self._wander))
+        moving = abs(r.speed_m_s) > q.stuck_speed_m_s or abs(r.turn_rad_s) > 0.05
+        p.stuck = 1.0 if self._stuck.update(not moving) else 0.0
+        return p
+
+    # -- doors -------------------------------------------------------------------------
+    def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
+        """Openings between a range jump up and the next jump down (body frame)."""
+        q = self.params
+        d = np.diff(rng_m)
+        ups = np.flatnonzero(d > 0.5)
+        if not len(ups):
+            return []
+        downs = np.flatnonzero(d < -0.5)
+        found = []
+        for i in ups.tolist():
+            later = downs[downs > i]
+            if not len(later):
+                break
+            j = int(later[0])
+            ax, ay = float(bx[i]), float(by[i])
+            cx, cy = float(bx[j + 1]), float(by[j + 1])
+            width = math.hypot(cx - ax, cy - ay)
+            if not q.door_min_m <= width <= q.door_max_m:
+                continue
+            if (ay > 0) != (cy > 0) and abs(ay) > 0.2 and abs(cy) > 0.2:
+                continue
+            depth = float(rng_m[i + 1 : j + 1].min())
+            if depth < max(rng_m[i], rng_m[j + 1]) + 0.3:
+                continue
+            if math.hypot((ax + cx) / 2, (ay + cy) / 2) > 3.0:
+                continue
+            found.append((ax, ay, cx, cy, width))
+        return found
+
+    def _update_door(self, r: Readings, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> None:
+        p, q = self.p, self.params
+        ox, oy, oa = r.odometry
+        c, s = math.cos(oa), math.sin(oa)
+        refractory = round(q.door_refractory_s / self.dt_s)
+        self.passed_doors = [d for d in self.passed_doors if self.tick - d[2] < refractory]
+        for ax, ay, cx, cy, width in self._detect(rng_m, bx, by):
+            mx, my = (ax + cx) / 2, (ay + cy) / 2
+            wx, wy = ox + c * mx - s * my, oy + s * mx + c * my
+            if any(math.hypot(wx - x, wy - y) < 1.0 for x, y, _ in self.passed_doors):
+                continue
+            ux, uy = cx - ax, cy - ay
+            nbx, nby = -uy / width, ux / width
+            if nbx * mx + nby * my < 0:
+                nbx, nby = -nbx, -nby
+            nwx, nwy = c * nbx - s * nby, s * nbx + c * nby
+            door = self.door
+            if door is not None and math.hypot(wx - door.cx, wy - door.cy) < 0.6:
+                k = 0.3
+                door.cx += k * (wx - door.cx)
+                door.cy += k * (wy - door.cy)
+                nx, ny = door.nx + k * (nwx - door.nx), door.ny + k * (nwy - door.ny)
+                norm = math.hypot(nx, ny) or 1.0
+                door.nx, door.ny = nx / norm, ny / norm
+                door.width_m += k * (width - door.width_m)
+                door.last_seen_tick = self.tick
+            elif (
+                door is None
+                or math.hypot(wx - ox, wy - oy) < math.hypot(door.cx - ox, door.cy - oy) - 0.5
+            ):
+                if door is None or self._abeam.value is False:
+                    self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
+        door = self.door
+        memory = round(q.door_memory_s / self.dt_s)
+        if door is not None and self.tick - door.last_seen_tick > memory:
+            door = self.door = None
+        if door is None:
+            p.door_known = False
+            p.door_near = self._near.update(0.0)
+            p.door_bearing = p.door_dist = p.door_progress = p.door_aim = 0.0
+            p.door_abeam = self._abeam.update(False, True)
+            p.door_aligned = self._aligned.update(False)
+            p.door_passed = self._passed.update(False)
+            return
+        dx, dy = door.cx - ox, door.cy - oy
+        bxd, byd = c * dx + s * dy, -s * dx + c * dy  # body frame
+        dist = math.hypot(bxd, byd)
+        progress = -(dx * door.nx + dy * door.ny)  # robot's signed distance past the door line
+        look = progress + 0.6
+        aim_x, aim_y = door.cx + door.nx * look - ox, door.cy + door.ny * look - oy
+        p.door_known = True
+        p.door_bearing = math.atan2(byd, bxd)
+        p.door_dist = dist
+        p.door_progress = progress
+        p.door_aim = wrap_angle(math.atan2(aim_y, aim_x) - oa)
+        passed = progress > 0.0
+        p.door_passed = self._passed.update(passed)
+        p.door_near = self._near.update(1.0 if (dist < q.door_near_m and not passed) else 0.0)
+        p.door_abeam = self._abeam.update(
+            dist < 1.2 and bxd < q.door_abeam_m and progress < 0, passed
+        )
+        p.door_aligned = self._aligned.update(abs(p.door_aim) < 0.2 and p.door_abeam)
+        if passed:
+            self.passed_doors.append((door.cx, door.cy, self.tick))
+            self.door = None

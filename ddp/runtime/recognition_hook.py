@@ -1,0 +1,66 @@
+"""The online chronicle recognizer as a closed-loop hook: the robot's own activations in,
+``recognized`` events out (to ``facts.jsonl``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def occurrence_event(occ: Any) -> dict:
+    """A facts.jsonl line for an occurrence (contract: time, event, fact, chronicle, points)."""
+    data = occ.to_json(online=True) if hasattr(occ, "to_json") else {}
+    event = {
+        "time": float(occ.time),
+        "event": "recognized",
+        "fact": occ.fact_atom() if hasattr(occ, "fact_atom") else occ.fact,
+        "chronicle": occ.chronicle,
+        "points": dict(occ.points),
+        "tick": int(occ.tick),
+        "fact_time": float(occ.fact_time),
+        "source": "chronicle",
+    }
+    if occ.reported_tick is not None:
+        event["reported_tick"] = int(occ.reported_tick)
+    for key, value in data.items():
+        event.setdefault(key, value)
+    return event
+
+
+class RecognitionHook:
+    """Feeds the engine's activations to an OnlineRecognizer every tick."""
+
+    def __init__(
+        self, chronicle_paths: Sequence[Path], signals: Sequence[str], dt_s: float
+    ) -> None:
+        from ddp.recognizer import OnlineRecognizer, load_chronicles
+
+        self.chronicles = load_chronicles([Path(p) for p in chronicle_paths])
+        self.signals = list(signals)
+        self.recognizer = OnlineRecognizer(self.chronicles, signals=self.signals, dt_s=dt_s)
+        self.dt_s = dt_s
+        self._index: np.ndarray | None = None
+        self.occurrences: list[Any] = []
+
+    def on_start(self, state: Any) -> None:
+        names = state.behavior_names
+        self._index = np.array([names.index(s) for s in self.signals])
+        # tick 0: the initial activations
+        self._emit(self.recognizer.push(state.activations[self._index]), state)
+
+    def on_tick(self, tick: int, time_s: float, state: Any) -> None:
+        self._emit(self.recognizer.push(state.activations[self._index]), state)
+
+    def on_finish(self, state: Any) -> None:
+        self._emit(self.recognizer.finish(), state)
+
+    def _emit(self, occurrences: list[Any], state: Any) -> None:
+        for occ in occurrences:
+            self.occurrences.append(occ)
+            event = occurrence_event(occ)
+            if occ.reported_tick is not None:
+                event["time"] = occ.reported_tick * self.dt_s
+            state.emit(event)

@@ -1,0 +1,154 @@
+"""Recording a run as it goes: preallocated numpy buffers flushed to Arrow IPC streams.
+
+Every ``flush_every`` ticks (and on close) a record batch is appended to
+``activations.arrows`` and ``truth.arrows``; a crash therefore loses at most the ticks
+since the last flush, and an interrupted run (Ctrl-C) loses none. A clean close converts
+both streams to Parquet (``activations.parquet``, ``truth.parquet``) and removes them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.ipc as ipc
+import pyarrow.parquet as pq
+
+from ddp.sim.world import Pose, Truth
+
+TRUTH_COLUMNS = ("x", "y", "theta", "region", "contact", "odom_x", "odom_y", "odom_theta")
+
+
+def read_stream(path: str | Path) -> pa.Table:
+    """Every complete batch of an Arrow IPC stream, even one cut short by a crash."""
+    batches = []
+    with pa.OSFile(str(path), "rb") as f:
+        try:
+            reader = ipc.open_stream(f)
+        except pa.ArrowInvalid:
+            return pa.table({})
+        schema = reader.schema
+        while True:
+            try:
+                batches.append(reader.read_next_batch())
+            except StopIteration:
+                break
+            except (pa.ArrowInvalid, OSError):
+                break
+    return pa.Table.from_batches(batches, schema=schema)
+
+
+class _Stream:
+    def __init__(self, path: Path, schema: pa.Schema) -> None:
+        self.path = path
+        self.sink = pa.OSFile(str(path), "wb")
+        self.writer = ipc.new_stream(self.sink, schema)
+
+    def write(self, batch: pa.RecordBatch) -> None:
+        self.writer.write_batch(batch)
+        self.sink.flush()
+
+    def close(self) -> None:
+        self.writer.close()
+        self.sink.close()
+
+
+class Recorder:
+    """Activations (+ optional extra channels) and ground truth, one row per tick."""
+
+    def __init__(
+        self,
+        run_dir: str | Path,
+        signals: Sequence[str],
+        regions: Sequence[str],
+        flush_every: int = 400,
+    ) -> None:
+        self.run_dir = Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.signals = list(signals)
+        self.regions = np.array(list(dict.fromkeys(["corridor", *regions])), dtype=object)
+        self._region_code = {name: i for i, name in enumerate(self.regions)}
+        self.flush_every = flush_every
+        n = flush_every
+        self._t = np.empty(n)
+        self._act = np.empty((n, len(self.signals)))
+        self._truth = np.empty((n, 6))  # x, y, theta, odom x, y, theta
+        self._region = np.empty(n, dtype=np.int32)
+        self._contact = np.empty(n, dtype=bool)
+        self._k = 0
+        self.rows = 0
+        act_schema = pa.schema([("time", pa.float64())] + [(s, pa.float64()) for s in self.signals])
+        truth_schema = pa.schema(
+            [
+                ("time", pa.float64()),
+                ("x", pa.float64()),
+                ("y", pa.float64()),
+                ("theta", pa.float64()),
+                ("region", pa.string()),
+                ("contact", pa.bool_()),
+                ("odom_x", pa.float64()),
+                ("odom_y", pa.float64()),
+                ("odom_theta", pa.float64()),
+            ]
+        )
+        self.act_path = self.run_dir / "activations.arrows"
+        self.truth_path = self.run_dir / "truth.arrows"
+        self._act_stream = _Stream(self.act_path, act_schema)
+        self._truth_stream = _Stream(self.truth_path, truth_schema)
+        self._act_schema = act_schema
+        self._truth_schema = truth_schema
+        self.closed = False
+
+    def record(self, time_s: float, activations: np.ndarray, truth: Truth, odom: Pose) -> None:
+        k = self._k
+        self._t[k] = time_s
+        self._act[k] = activations
+        self._truth[k] = (truth.x, truth.y, truth.theta, odom[0], odom[1], odom[2])
+        code = self._region_code.get(truth.region)
+        if code is None:
+            code = self._region_code[truth.region] = len(self.regions)
+            self.regions = np.append(self.regions, truth.region)
+        self._region[k] = code
+        self._contact[k] = truth.contact
+        self._k = k + 1
+        if self._k == self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        k = self._k
+        if k == 0 or self.closed:
+            return
+        t = pa.array(self._t[:k].copy())
+        cols = [t] + [pa.array(self._act[:k, j].copy()) for j in range(len(self.signals))]
+        self._act_stream.write(pa.RecordBatch.from_arrays(cols, schema=self._act_schema))
+        tr = self._truth[:k]
+        tcols = [
+            t,
+            pa.array(tr[:, 0].copy()),
+            pa.array(tr[:, 1].copy()),
+            pa.array(tr[:, 2].copy()),
+            pa.array(self.regions[self._region[:k]].tolist(), type=pa.string()),
+            pa.array(self._contact[:k].copy()),
+            pa.array(tr[:, 3].copy()),
+            pa.array(tr[:, 4].copy()),
+            pa.array(tr[:, 5].copy()),
+        ]
+        self._truth_stream.write(pa.RecordBatch.from_arrays(tcols, schema=self._truth_schema))
+        self.rows += k
+        self._k = 0
+
+    def close(self, to_parquet: bool = True) -> None:
+        """Flush, close the streams and (by default) convert them to Parquet."""
+        if self.closed:
+            return
+        self.flush()
+        self._act_stream.close()
+        self._truth_stream.close()
+        self.closed = True
+        if to_parquet:
+            for stream, name in ((self.act_path, "activations"), (self.truth_path, "truth")):
+                table = read_stream(stream)
+                pq.write_table(table, self.run_dir / f"{name}.parquet")
+                stream.unlink()

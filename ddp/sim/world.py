@@ -1,0 +1,277 @@
+"""The pymunk world: static arena, the robot body, sensing, dead reckoning and ground truth.
+
+``World.step(command)`` advances one tick of ``dt_s`` (1/40 s): the (v, ω) command is
+rate-limited, applied to the body's velocity, and pymunk resolves contacts, so walls
+really stop the robot. ``sense()`` returns the readings of the laser, the four infrared
+side sensors and the four bumpers; ``truth()`` is the ground truth of the tick.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import pymunk
+
+from ddp.errors import InputError
+from ddp.sim.arena import Arena, Start, Wall
+from ddp.sim.raycast import RayCaster
+from ddp.sim.robot import Noise, RobotSpec
+
+DT_S = 1.0 / 40.0
+
+
+class Pose(NamedTuple):
+    x: float
+    y: float
+    theta: float
+
+
+class Truth(NamedTuple):
+    """Ground truth of one tick: world pose, region ("corridor" or a room), contact."""
+
+    x: float
+    y: float
+    theta: float
+    region: str
+    contact: bool
+
+
+class Readings(NamedTuple):
+    """One tick of sensor data. Bumpers are (front-left, front-right, back-left, back-right)."""
+
+    laser_m: np.ndarray
+    ir_m: np.ndarray  # left front, left rear, right front, right rear
+    bumpers: tuple[bool, bool, bool, bool]
+    odometry: Pose
+    speed_m_s: float
+    turn_rad_s: float
+
+
+@dataclass(frozen=True)
+class Command:
+    """Velocity command: forward speed (m/s) and turn rate (rad/s, counter-clockwise)."""
+
+    v_m_s: float
+    omega_rad_s: float
+
+
+def wrap_angle(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class World:
+    """A robot in an arena. Deterministic for a given seed."""
+
+    VISIBLE_EVERY = 4  # ticks between updates of the set of edges rays can hit
+
+    def __init__(
+        self,
+        arena: Arena,
+        seed: int = 0,
+        noise: Noise | None = None,
+        robot: RobotSpec | None = None,
+        start: Start | str = "default",
+        dt_s: float = DT_S,
+        substeps: int = 2,
+    ) -> None:
+        self.arena = arena
+        self.spec = robot or RobotSpec()
+        self.noise = noise if noise is not None else Noise()
+        self.dt_s = dt_s
+        self.substeps = substeps
+        self.rng = np.random.default_rng(seed)
+        self.tick = 0
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self._build_static()
+        self.start = start if isinstance(start, Start) else arena.start(start)
+        self._build_robot(self.start)
+        self._v = 0.0
+        self._w = 0.0
+        # dead reckoning: systematic errors drawn once, white noise per tick
+        n = self.noise
+        self._odom_scale = 1.0 + self.rng.normal(0.0, n.odom_dist_frac)
+        self._odom_turn_scale = 1.0 + self.rng.normal(0.0, n.odom_turn_frac)
+        self._odom_drift = self.rng.normal(0.0, n.odom_turn_rad_per_m)
+        self._odom = [self.start.x, self.start.y, self.start.heading_rad]
+        self._last = (self.body.position.x, self.body.position.y, self.body.angle)
+        self._bumpers = (False, False, False, False)
+        self._contact = False
+        self._laser_angles = self.spec.laser_angles()
+        self._ir_mx, self._ir_my, self._ir_ang = self.spec.ir_mounts()
+        n_rays = len(self._laser_angles) + 4
+        self._ray_range = np.concatenate(
+            [
+                np.full(len(self._laser_angles), self.spec.laser_range_m),
+                np.full(4, self.spec.ir_range_m),
+            ]
+        )
+        self._mount_x = np.concatenate(
+            [np.full(len(self._laser_angles), self.spec.laser_x_m), self._ir_mx]
+        )
+        self._mount_y = np.concatenate([np.zeros(len(self._laser_angles)), self._ir_my])
+        self._mount_a = np.concatenate([self._laser_angles, self._ir_ang])
+        self._n_rays = n_rays
+        self._mount_reach = float(np.hypot(self._mount_x, self._mount_y).max())
+        self._visible: np.ndarray | None = None
+        self._visible_tick = 0
+
+    # -- construction ------------------------------------------------------------------
+    def _build_static(self) -> None:
+        static = self.space.static_body
+        walls = list(self.arena.walls)
+        for door in self.arena.doors:
+            if door.closed:
+                walls.append(Wall(door.jambs[0], door.jambs[1], 0.05))
+        self.walls = walls
+        for w in walls:
+            (x1, y1), (x2, y2) = w.start, w.end
+            length = math.hypot(x2 - x1, y2 - y1)
+            nx, ny = -(y2 - y1) / length * w.thickness_m / 2, (x2 - x1) / length * w.thickness_m / 2
+            corners = [
+                (x1 + nx, y1 + ny),
+                (x2 + nx, y2 + ny),
+                (x2 - nx, y2 - ny),
+                (x1 - nx, y1 - ny),
+            ]
+            shape = pymunk.Poly(static, corners)
+            shape.friction = 0.3
+            shape.elasticity = 0.0
+            self.space.add(shape)
+        for o in self.arena.obstacles:
+            shape = pymunk.Circle(static, o.radius_m, o.center)
+            shape.friction = 0.3
+            self.space.add(shape)
+        self.caster = RayCaster.for_arena(
+            self.arena, [w for w in walls if w not in self.arena.walls]
+        )
+
+    def _build_robot(self, start: Start) -> None:
+        spec = self.spec
+        hl, hw = spec.length_m / 2, spec.width_m / 2
+        verts = [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
+        moment = pymunk.moment_for_poly(spec.mass_kg, verts)
+        self.body = pymunk.Body(spec.mass_kg, moment)
+        self.body.position = (start.x, start.y)
+        self.body.angle = start.heading_rad
+        self.shape = pymunk.Poly(self.body, verts)
+        self.shape.friction = 0.3
+        self.shape.elasticity = 0.0
+        self.space.add(self.body, self.shape)
+        hits = self.space.shape_query(self.shape)
+        if hits:
+            where = self.arena.path if self.arena.path is not None else None
+            raise InputError(
+                where,
+                f"start pose '{start.name}' at ({start.x:.2f}, {start.y:.2f}) puts the robot "
+                "inside a wall or obstacle",
+                start.line,
+                1,
+            )
+
+    # -- stepping ----------------------------------------------------------------------
+    def step(self, command: Command) -> None:
+        """Apply a rate-limited (v, ω) command for one tick and advance the physics."""
+        spec = self.spec
+        dt = self.dt_s
+        v_goal = min(max(command.v_m_s, -spec.max_speed_m_s), spec.max_speed_m_s)
+        w_goal = min(max(command.omega_rad_s, -spec.max_turn_rad_s), spec.max_turn_rad_s)
+        dv = spec.max_accel_m_s2 * dt
+        dw = spec.max_turn_accel_rad_s2 * dt
+        self._v += min(max(v_goal - self._v, -dv), dv)
+        self._w += min(max(w_goal - self._w, -dw), dw)
+        body = self.body
+        sub = dt / self.substeps
+        for _ in range(self.substeps):
+            a = body.angle
+            body.velocity = (self._v * math.cos(a), self._v * math.sin(a))
+            body.angular_velocity = self._w
+            self.space.step(sub)
+        self.tick += 1
+        self._update_contacts()
+        self._update_odometry()
+
+    def _update_contacts(self) -> None:
+        bumps = [False, False, False, False]
+        found = [False]
+        body = self.body
+
+        def visit(arbiter: pymunk.Arbiter) -> None:
+            for cp in arbiter.contact_point_set.points:
+                found[0] = True
+                local = body.world_to_local(cp.point_a)
+                front = local.x >= 0
+                left = local.y >= 0
+                bumps[(0 if front else 2) + (0 if left else 1)] = True
+
+        body.each_arbiter(visit)
+        self._bumpers = (bumps[0], bumps[1], bumps[2], bumps[3])
+        self._contact = found[0]
+        if found[0]:
+            self._v = min(self._v, 0.0) if bumps[0] or bumps[1] else self._v
+
+    def _update_odometry(self) -> None:
+        x, y, a = self.body.position.x, self.body.position.y, self.body.angle
+        lx, ly, la = self._last
+        self._last = (x, y, a)
+        ds = (x - lx) * math.cos(la) + (y - ly) * math.sin(la)
+        dth = a - la
+        n = self.noise
+        if n.odom_dist_frac or n.odom_turn_rad_per_m or n.odom_turn_frac:
+            ds_m = ds * self._odom_scale
+            dth_m = dth * self._odom_turn_scale + self._odom_drift * abs(ds)
+        else:
+            ds_m, dth_m = ds, dth
+        ox, oy, oa = self._odom
+        mid = oa + dth_m / 2
+        self._odom = [ox + ds_m * math.cos(mid), oy + ds_m * math.sin(mid), wrap_angle(oa + dth_m)]
+
+    # -- observation -------------------------------------------------------------------
+    def sense(self) -> Readings:
+        """Laser (beams from right to left), IR side ranges, bumpers and odometry."""
+        body = self.body
+        x, y, a = body.position.x, body.position.y, body.angle
+        c, s = math.cos(a), math.sin(a)
+        ox = x + c * self._mount_x - s * self._mount_y
+        oy = y + s * self._mount_x + c * self._mount_y
+        ang = self._mount_a + a
+        if self._visible is None or self.tick - self._visible_tick >= self.VISIBLE_EVERY:
+            self._visible = self.caster.visible(
+                x, y, self.spec.laser_range_m, margin_m=self._mount_reach + 0.15
+            )
+            self._visible_tick = self.tick
+        ranges = self.caster.cast(ox, oy, np.cos(ang), np.sin(ang), self._ray_range, self._visible)
+        n = self.noise
+        nl = len(self._laser_angles)
+        if n.laser_m or n.ir_m:
+            sigma = np.concatenate([np.full(nl, n.laser_m), np.full(4, n.ir_m)])
+            ranges = ranges + self.rng.normal(0.0, 1.0, self._n_rays) * sigma
+            np.clip(ranges, 0.0, self._ray_range, out=ranges)
+        return Readings(
+            ranges[:nl],
+            ranges[nl:],
+            self._bumpers,
+            Pose(*self._odom),
+            self._v,
+            self._w,
+        )
+
+    def truth(self) -> Truth:
+        p = self.body.position
+        return Truth(
+            p.x, p.y, wrap_angle(self.body.angle), self.arena.region(p.x, p.y), self._contact
+        )
+
+    def odometry(self) -> Pose:
+        return Pose(*self._odom)
+
+    def pose_world(self) -> Pose:
+        p = self.body.position
+        return Pose(p.x, p.y, wrap_angle(self.body.angle))
+
+    @property
+    def time_s(self) -> float:
+        return self.tick * self.dt_s
