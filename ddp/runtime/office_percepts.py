@@ -41,6 +41,12 @@ class OfficeParams:
     stuck_s: float = 6.0
 
 
+def _slice(mask: np.ndarray) -> slice:
+    """The contiguous index range where ``mask`` holds (beams are sorted by angle)."""
+    idx = np.flatnonzero(mask)
+    return slice(int(idx[0]), int(idx[-1]) + 1)
+
+
 @dataclass
 class TrackedDoor:
     cx: float  # centre, odometry frame
@@ -111,10 +117,16 @@ class OfficePerception:
         self.cos = np.cos(ang)
         self.sin = np.sin(ang)
         self.angles = ang
-        self.front = np.abs(ang) <= math.radians(80)
-        self.left_side = (ang >= math.radians(55)) & (ang <= math.radians(90))
-        self.right_side = (ang <= -math.radians(55)) & (ang >= -math.radians(90))
-        self.ahead = np.abs(ang) <= math.radians(10)
+        self.front = _slice(np.abs(ang) <= math.radians(80))
+        self.left_side = _slice((ang >= math.radians(55)) & (ang <= math.radians(90)))
+        self.right_side = _slice((ang <= -math.radians(55)) & (ang >= -math.radians(90)))
+        self.ahead = _slice(np.abs(ang) <= math.radians(10))
+        q = self.params
+        front = np.zeros_like(ang)
+        front[self.front] = 1.0
+        self._rep_cos = self.cos * front * (q.repulse_gain / q.repulse_m)
+        self._rep_sin = self.sin * front * (q.repulse_gain / q.repulse_m)
+        self._normals = np.zeros(0)
         p = self.p = OfficePercepts()
         p.ir_range = self.spec.ir_range_m
         self.tick = 0
@@ -153,33 +165,35 @@ class OfficePerception:
         p.bump_back = b[2] or b[3]
 
         rng_m = r.laser_m
-        lx = self.spec.laser_x_m
         px = rng_m * self.cos  # laser frame
         py = rng_m * self.sin
         # obstacles in the swept path ahead
-        in_path = self.front & (np.abs(py) < q.danger_half_width_m) & (px > 0)
-        front = float(px[in_path].min()) if in_path.any() else float(rng_m.max())
+        fs = self.front
+        in_path = np.abs(py[fs]) < q.danger_half_width_m
+        front = float(np.where(in_path, px[fs], np.inf).min())
         p.front_m = front
         danger = front < q.danger_ahead_m or p.bump_front
         p.danger = danger
         p.danger_recent = self._danger.update(danger)
         # repulsion: beams closer than repulse_m push the direction away
-        w = np.clip((q.repulse_m - rng_m) / q.repulse_m, 0.0, None)
-        w *= self.front
-        rx = 1.0 - float(w @ self.cos) * q.repulse_gain
-        ry = -float(w @ self.sin) * q.repulse_gain
-        p.avoid_dir = max(-1.2, min(1.2, math.atan2(ry, rx)))
+        w = np.maximum(q.repulse_m - rng_m, 0.0)
+        p.avoid_dir = max(
+            -1.2, min(1.2, math.atan2(-float(w @ self._rep_sin), 1.0 - float(w @ self._rep_cos)))
+        )
         # corridor: narrow free space across, open ahead
-        lat_l = float(np.median(py[self.left_side]))
-        lat_r = float(-np.median(py[self.right_side]))
+        lat_l = float(py[self.left_side].min())
+        lat_r = -float(py[self.right_side].max())
         ahead = float(rng_m[self.ahead].min())
         corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
         p.corridor = self._corridor.update(1.0 if corr else 0.0)
 
-        self._update_door(r, rng_m, px + lx, py)
+        self._update_door(r, rng_m, px + self.spec.laser_x_m, py)
+        k = self.tick % 400
+        if k == 0 or not len(self._normals):
+            self._normals = self.rng.standard_normal(400)
         self._wander += -self._wander * dt / q.wander_tau_s + q.wander_sigma * math.sqrt(
             dt
-        ) * float(self.rng.standard_normal())
+        ) * float(self._normals[k])
         p.random_direction = max(-1.0, min(1.0, self._wander))
         moving = abs(r.speed_m_s) > q.stuck_speed_m_s or abs(r.turn_rad_s) > 0.05
         p.stuck = 1.0 if self._stuck.update(not moving) else 0.0
@@ -241,12 +255,11 @@ class OfficePerception:
                 door.nx, door.ny = nx / norm, ny / norm
                 door.width_m += k * (width - door.width_m)
                 door.last_seen_tick = self.tick
-            elif (
-                door is None
-                or math.hypot(wx - ox, wy - oy) < math.hypot(door.cx - ox, door.cy - oy) - 0.5
+            elif door is None or (
+                not self._abeam.value
+                and math.hypot(wx - ox, wy - oy) < math.hypot(door.cx - ox, door.cy - oy) - 0.5
             ):
-                if door is None or self._abeam.value is False:
-                    self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
+                self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
         door = self.door
         memory = round(q.door_memory_s / self.dt_s)
         if door is not None and self.tick - door.last_seen_tick > memory:

@@ -1,14 +1,16 @@
 """Vectorized ray casting against wall edges and round obstacles (numpy, all rays at once).
 
-Rays are cast against every edge of every wall rectangle and every circle in one batch of
-array operations; on the project's arenas this is several times faster than one pymunk
-``segment_query_first`` per beam (see ``benchmarks/sim_loop.py``).
+All rays of a tick are intersected with the wall edges in a few matrix products (rays ×
+edges at once) instead of one pymunk ``segment_query_first`` per beam; the set of edges
+a ray can hit first (near enough, facing the robot) is refreshed every few ticks.
+``benchmarks/sim_loop.py`` measures both ways.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -31,106 +33,64 @@ def wall_edges(walls: Iterable[Wall]) -> np.ndarray:
     return np.asarray(rows, dtype=float).reshape(-1, 4)
 
 
-class RayCaster:
-    """Casts batches of rays against fixed segments and circles.
+class Visible(NamedTuple):
+    """Edges and circles that rays from near a point can hit first, prepared for ``cast``."""
 
-    ``cast(ox, oy, dx, dy, max_range)`` takes per-ray origins and unit directions (1-D
-    arrays) and returns the distance to the first hit, or ``max_range`` for a miss.
+    p: np.ndarray  # 2M x 2: rows (ey, -ex) then (-ay, ax), one pair per edge
+    c: np.ndarray  # M x 1: a x e
+    m: int  # number of edges
+    circles: np.ndarray  # K x 2 centres
+    cc: np.ndarray  # K x 1: |c|^2 - r^2
+
+
+class RayCaster:
+    """Casts batches of rays against fixed wall edges and circles.
+
+    ``cast(ox, oy, dx, dy, max_range, visible)`` takes per-ray origins and unit
+    directions (1-D arrays) and returns the distance to the first hit, or ``max_range``
+    for a miss.
     """
 
     def __init__(self, edges: np.ndarray, circles: np.ndarray) -> None:
+        edges = np.asarray(edges, dtype=float).reshape(-1, 4)
+        circles = np.asarray(circles, dtype=float).reshape(-1, 3)
         self.ax = edges[:, 0].copy()
         self.ay = edges[:, 1].copy()
         self.bx = edges[:, 2].copy()
         self.by = edges[:, 3].copy()
-        self.ex = edges[:, 2] - edges[:, 0]
-        self.ey = edges[:, 3] - edges[:, 1]
+        self.ex = self.bx - self.ax
+        self.ey = self.by - self.ay
         self.len2 = self.ex**2 + self.ey**2
         # outward normals: edges come in rectangles of four, so face away from its centre
         nx, ny = self.ey.copy(), -self.ex.copy()
-        if len(edges) % 4 == 0 and len(edges):
+        self.closed = bool(len(edges)) and len(edges) % 4 == 0
+        if self.closed:
             cx = edges[:, 0].reshape(-1, 4).mean(axis=1).repeat(4)
             cy = edges[:, 1].reshape(-1, 4).mean(axis=1).repeat(4)
             flip = nx * (self.ax + self.ex / 2 - cx) + ny * (self.ay + self.ey / 2 - cy) < 0
             nx[flip] *= -1
             ny[flip] *= -1
-            self.closed = True
-        else:
-            self.closed = False
-        norm = np.hypot(nx, ny)
+        norm = np.hypot(nx, ny) if len(nx) else nx
         self.nx, self.ny = nx / norm, ny / norm
-        self.cx = circles[:, 0].copy() if len(circles) else np.zeros(0)
-        self.cy = circles[:, 1].copy() if len(circles) else np.zeros(0)
-        self.cr = circles[:, 2].copy() if len(circles) else np.zeros(0)
+        self.cx = circles[:, 0].copy()
+        self.cy = circles[:, 1].copy()
+        self.cr = circles[:, 2].copy()
         self.r2 = self.cr**2
 
     @classmethod
     def for_arena(cls, arena: Arena, extra_walls: Iterable[Wall] = ()) -> RayCaster:
-        edges = wall_edges(list(arena.walls) + list(extra_walls))
-        circles = np.asarray(
-            [(o.center[0], o.center[1], o.radius_m) for o in arena.obstacles], dtype=float
-        ).reshape(-1, 3)
-        return cls(edges, circles)
+        return cls.for_obstacles(list(arena.walls) + list(extra_walls), arena.obstacles)
 
     @classmethod
     def for_obstacles(cls, walls: Iterable[Wall], obstacles: Iterable[Obstacle]) -> RayCaster:
-        circles = np.asarray(
-            [(o.center[0], o.center[1], o.radius_m) for o in obstacles], dtype=float
-        ).reshape(-1, 3)
-        return cls(wall_edges(walls), circles)
+        circles = [(o.center[0], o.center[1], o.radius_m) for o in obstacles]
+        return cls(wall_edges(walls), np.asarray(circles, dtype=float).reshape(-1, 3))
 
-    def cast(
-        self,
-        ox: np.ndarray,
-        oy: np.ndarray,
-        dx: np.ndarray,
-        dy: np.ndarray,
-        max_range: np.ndarray | float,
-        edges: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Rays with their own origins, against all edges or the given edge indices."""
-        best = np.array(np.broadcast_to(max_range, ox.shape), dtype=float)
-        idx = np.arange(len(self.ax)) if edges is None else edges
-        if len(idx):
-            ex = self.ex[idx]
-            ey = self.ey[idx]
-            aox = self.ax[idx] - ox[:, None]
-            aoy = self.ay[idx] - oy[:, None]
-            dxc = dx[:, None]
-            dyc = dy[:, None]
-            denom = dxc * ey - dyc * ex
-            denom[denom == 0.0] = 1e-300  # parallel: u and t become huge, no hit
-            inv = 1.0 / denom
-            t = (aox * ey - aoy * ex) * inv
-            u = (aox * dyc - aoy * dxc) * inv
-            t[(u < 0.0) | (u > 1.0) | (t <= 0.0)] = np.inf
-            np.minimum(best, t.min(axis=1), out=best)
-        if len(self.cx):
-            fx = ox[:, None] - self.cx
-            fy = oy[:, None] - self.cy
-            b = fx * dx[:, None] + fy * dy[:, None]
-            c = fx * fx + fy * fy - self.r2
-            disc = b * b - c
-            t = -b - np.sqrt(np.maximum(disc, 0.0))
-            t[(disc < 0.0) | (t <= 0.0)] = np.inf
-            np.minimum(best, t.min(axis=1), out=best)
-        return best
+    def visible(self, x: float, y: float, reach_m: float, margin_m: float = 0.0) -> Visible:
+        """What rays of length ``reach_m`` from within ``margin_m`` of (x, y) can hit first.
 
-    def visible(
-        self,
-        x: float,
-        y: float,
-        reach_m: float,
-        hx: float = 0.0,
-        hy: float = 0.0,
-        margin_m: float = 0.0,
-    ) -> np.ndarray:
-        """Indices of edges that can be the first hit of a ray from (x, y) within reach.
-
-        Drops edges farther than ``reach_m``, edges facing away from the origin (a ray
-        enters a closed wall rectangle through a face turned toward it) and, when a
-        heading (hx, hy) is given, edges wholly behind it (the fan covers ±90°). With
-        ``margin_m`` > 0 the set stays valid for ray origins within that distance of (x, y).
+        Drops edges and circles out of reach and edges facing away (a ray enters a closed
+        wall rectangle through a face turned toward it).
         """
         px, py = x - self.ax, y - self.ay
         s = np.clip((px * self.ex + py * self.ey) / self.len2, 0.0, 1.0)
@@ -139,48 +99,86 @@ class RayCaster:
         keep = qx * qx + qy * qy < reach * reach
         if self.closed:
             keep &= px * self.nx + py * self.ny > -margin_m
-        if hx or hy:
-            keep &= ((self.ax - x) * hx + (self.ay - y) * hy > 0.0) | (
-                (self.bx - x) * hx + (self.by - y) * hy > 0.0
-            )
-        return np.flatnonzero(keep)
+        i = np.flatnonzero(keep)
+        ex, ey, ax, ay = self.ex[i], self.ey[i], self.ax[i], self.ay[i]
+        near = np.flatnonzero(np.hypot(self.cx - x, self.cy - y) < reach + self.cr)
+        cx, cy = self.cx[near], self.cy[near]
+        return Visible(
+            np.ascontiguousarray(
+                np.vstack([np.column_stack([ey, -ex]), np.column_stack([-ay, ax])])
+            ),
+            (ax * ey - ay * ex)[:, None],
+            len(i),
+            np.column_stack([cx, cy]),
+            (cx * cx + cy * cy - self.r2[near])[:, None],
+        )
 
-    def fan(
+    def everything(self) -> Visible:
+        return self.visible(0.0, 0.0, math.inf)
+
+    def cast(
         self,
-        x: float,
-        y: float,
-        dx: np.ndarray,
-        dy: np.ndarray,
-        max_range: float,
-        hx: float = 0.0,
-        hy: float = 0.0,
+        origins: np.ndarray,
+        directions: np.ndarray,
+        max_range: np.ndarray | float,
+        visible: Visible | None = None,
     ) -> np.ndarray:
-        """Rays from one origin (a laser scan): cull edges first, then intersect."""
-        idx = self.visible(x, y, max_range, hx, hy)
-        best = np.full(dx.shape, max_range)
-        if len(idx):
-            aox = self.ax[idx] - x
-            aoy = self.ay[idx] - y
-            ex = self.ex[idx]
-            ey = self.ey[idx]
-            dxc = dx[:, None]
-            dyc = dy[:, None]
-            denom = dxc * ey - dyc * ex
-            denom[denom == 0.0] = 1e-300  # parallel: u and t become huge, no hit
+        """Distance along each ray to its first hit, ``max_range`` if none.
+
+        ``origins`` and ``directions`` are 2 x N (rows x and y; directions unit length).
+        With d a ray direction, o its origin and e = b - a an edge, the hit lies at
+        t = (a - o) x e / (d x e) along the ray and u = (a - o) x d / (d x e) along the
+        edge; every cross product is one matrix product over all edges and rays.
+        """
+        vis = visible if visible is not None else self.everything()
+        n = origins.shape[1]
+        best = np.array(np.broadcast_to(max_range, (n,)), dtype=float)
+        dx, dy = directions
+        ox, oy = origins
+        if vis.m:
+            m = vis.m
+            q = vis.p @ directions  # rows 0..m-1: d x e; rows m..: a x d
+            denom = q[:m]
+            denom[denom == 0.0] = 1e-300  # parallel: t and u become huge, no hit
             inv = 1.0 / denom
-            t = (aox * ey - aoy * ex) * inv
-            u = (aox * dyc - aoy * dxc) * inv
+            t = (vis.c - vis.p[:m] @ origins) * inv
+            u = (q[m:] - (ox * dy - oy * dx)) * inv
             t[(u < 0.0) | (u > 1.0) | (t <= 0.0)] = np.inf
-            np.minimum(best, t.min(axis=1), out=best)
-        if len(self.cx):
-            near = np.flatnonzero(np.hypot(self.cx - x, self.cy - y) < max_range + self.cr)
-            if len(near):
-                fx = x - self.cx[near]
-                fy = y - self.cy[near]
-                b = fx * dx[:, None] + fy * dy[:, None]
-                c = fx * fx + fy * fy - self.r2[near]
-                disc = b * b - c
-                t = -b - np.sqrt(np.maximum(disc, 0.0))
-                t[(disc < 0.0) | (t <= 0.0)] = np.inf
-                np.minimum(best, t.min(axis=1), out=best)
+            np.minimum(best, t.min(axis=0), out=best)
+        if len(vis.circles):
+            # |o + t d - c|^2 = r^2  ->  t^2 + 2 b t + cc' = 0 with b = d.(o - c)
+            b = (ox * dx + oy * dy) - vis.circles @ directions
+            cc = (ox * ox + oy * oy) - 2.0 * (vis.circles @ origins) + vis.cc
+            disc = b * b - cc
+            t = -b - np.sqrt(np.maximum(disc, 0.0))
+            t[(disc < 0.0) | (t <= 0.0)] = np.inf
+            np.minimum(best, t.min(axis=0), out=best)
         return best
+
+
+def cast_reference(
+    caster: RayCaster, origins: np.ndarray, directions: np.ndarray, max_range: float
+) -> np.ndarray:
+    """Plain per-ray, per-edge intersection (for tests): the same answer, slowly."""
+    ox, oy = origins
+    dx, dy = directions
+    out = np.full(len(ox), float(max_range))
+    for i in range(len(ox)):
+        for j in range(len(caster.ax)):
+            den = dx[i] * caster.ey[j] - dy[i] * caster.ex[j]
+            if den == 0:
+                continue
+            aox, aoy = caster.ax[j] - ox[i], caster.ay[j] - oy[i]
+            t = (aox * caster.ey[j] - aoy * caster.ex[j]) / den
+            u = (aox * dy[i] - aoy * dx[i]) / den
+            if 0 <= u <= 1 and 0 < t < out[i]:
+                out[i] = t
+        for k in range(len(caster.cx)):
+            fx, fy = ox[i] - caster.cx[k], oy[i] - caster.cy[k]
+            b = fx * dx[i] + fy * dy[i]
+            disc = b * b - (fx * fx + fy * fy - caster.r2[k])
+            if disc >= 0:
+                t = -b - math.sqrt(disc)
+                if 0 < t < out[i]:
+                    out[i] = t
+    return out

@@ -66,6 +66,7 @@ class World:
     """A robot in an arena. Deterministic for a given seed."""
 
     VISIBLE_EVERY = 4  # ticks between updates of the set of edges rays can hit
+    NOISE_BLOCK = 200  # range noise is drawn for this many ticks at once
 
     def __init__(
         self,
@@ -75,7 +76,7 @@ class World:
         robot: RobotSpec | None = None,
         start: Start | str = "default",
         dt_s: float = DT_S,
-        substeps: int = 2,
+        substeps: int = 1,
     ) -> None:
         self.arena = arena
         self.spec = robot or RobotSpec()
@@ -116,7 +117,16 @@ class World:
         self._mount_a = np.concatenate([self._laser_angles, self._ir_ang])
         self._n_rays = n_rays
         self._mount_reach = float(np.hypot(self._mount_x, self._mount_y).max())
-        self._visible: np.ndarray | None = None
+        self._mounts = np.vstack([self._mount_x, self._mount_y])  # 2 x N, body frame
+        self._dirs = np.vstack([np.cos(self._mount_a), np.sin(self._mount_a)])
+        self._visible = None
+        n = self.noise
+        self._noise_sigma = (
+            np.concatenate([np.full(len(self._laser_angles), n.laser_m), np.full(4, n.ir_m)])
+            if (n.laser_m or n.ir_m)
+            else None
+        )
+        self._noise_block: np.ndarray | None = None
         self._visible_tick = 0
 
     # -- construction ------------------------------------------------------------------
@@ -235,20 +245,24 @@ class World:
         body = self.body
         x, y, a = body.position.x, body.position.y, body.angle
         c, s = math.cos(a), math.sin(a)
-        ox = x + c * self._mount_x - s * self._mount_y
-        oy = y + s * self._mount_x + c * self._mount_y
-        ang = self._mount_a + a
+        rot = np.array([[c, -s], [s, c]])
+        origins = rot @ self._mounts
+        origins[0] += x
+        origins[1] += y
         if self._visible is None or self.tick - self._visible_tick >= self.VISIBLE_EVERY:
             self._visible = self.caster.visible(
                 x, y, self.spec.laser_range_m, margin_m=self._mount_reach + 0.15
             )
             self._visible_tick = self.tick
-        ranges = self.caster.cast(ox, oy, np.cos(ang), np.sin(ang), self._ray_range, self._visible)
-        n = self.noise
+        ranges = self.caster.cast(origins, rot @ self._dirs, self._ray_range, self._visible)
         nl = len(self._laser_angles)
-        if n.laser_m or n.ir_m:
-            sigma = np.concatenate([np.full(nl, n.laser_m), np.full(4, n.ir_m)])
-            ranges = ranges + self.rng.normal(0.0, 1.0, self._n_rays) * sigma
+        if self._noise_sigma is not None:
+            k = self.tick % self.NOISE_BLOCK
+            if k == 0 or self._noise_block is None:
+                self._noise_block = self.rng.normal(
+                    0.0, 1.0, (self.NOISE_BLOCK, self._n_rays)
+                ) * self._noise_sigma
+            ranges += self._noise_block[k]
             np.clip(ranges, 0.0, self._ray_range, out=ranges)
         return Readings(
             ranges[:nl],
