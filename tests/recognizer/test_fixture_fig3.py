@@ -185,3 +185,15 @@ def test_replay_json_through_the_cli(capsys):
     assert got["fact"]["name"] == e["fact"]["name"]
     assert got["fact"]["tick"] == e["fact"]["tick"]
     assert got["fact"]["time"] == pytest.approx(e["fact"]["time"])
+
+
+@needs_recognizer
+@pytest.mark.parametrize(
+    ("a", "c", "holds"), [(20, 24, True), (16, 23, True), (16, 24, True), (16, 25, False)]
+)
+def test_paper_gestalt_statement_recognizer(data, a, c, holds):
+    from ddp.recognizer.qualitative import TickParams, gestalt_holds, qualitative
+
+    p = TickParams(0.8, 0.2, 3, 3, 0.05)
+    quals = {s: qualitative(s, x, p) for s, x in data.items()}
+    assert gestalt_holds(quals, list(GESTALT), a * 10, c * 10) is holds
