@@ -25,14 +25,18 @@ from ddp.recognizer.qualitative import TickParams
 ASP_DIR = Path(__file__).with_name("asp")
 STATIC_FILES = ("qualitative.lp", "chronicles.lp")
 
-# Unary condition on a point -> (atom, kind) of qualitative.lp.
-_UNARY_ATOM = {"h": "key", "l": "key", "rs": "key", "fs": "key", "rl": "part", "rh": "part", "fh": "part", "fl": "part"}
 
 
 @cache
 def static_program() -> str:
     """The chronicle-independent rules."""
     return "\n".join((ASP_DIR / name).read_text() for name in STATIC_FILES)
+
+
+@cache
+def step_rules(k: int) -> str:
+    """The rules taking point ``k``'s pieces to point ``k + 1``'s (``asp/step.lp``, written out)."""
+    return (ASP_DIR / "step.lp").read_text().replace("@K", str(k)).replace("@J", str(k + 1))
 
 
 @dataclass(frozen=True)
@@ -78,7 +82,8 @@ class Program:
 
     def text(self) -> str:
         """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``."""
-        return static_program() + "\n" + self.generated()
+        steps = max((len(c.points) for c in self.chronicles), default=1) - 1
+        return "\n".join([static_program(), *(step_rules(k) for k in range(steps)), self.generated()])
 
     def channel_names(self) -> dict[tuple[str, TickParams], str]:
         return {(ch.signal, ch.params): ch.name for ch in self.channels}
@@ -142,6 +147,11 @@ def reduce_gestalts(c: Chronicle) -> tuple[list[dict[tuple[str, str], None]], li
     return unary, pair
 
 
+_FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
+# The unary kinds whose interval ids a pair key (signal, key) is read from.
+_KEY_OF = {"h": "h", "l": "l", "rs": "rs", "rl": "rs", "rh": "rs", "fs": "fs", "fh": "fs", "fl": "fs"}
+
+
 def _compile_one(c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float) -> CompiledChronicle:
     name = q(c.name)
     used = {s: chans[(s, c.tick_params(s, dt_s))] for s in c.signals}
@@ -159,28 +169,46 @@ def _compile_one(c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_
     lines.append(f"last({name}, {len(c.points) - 1}).")
     for i, j, d in bounds:
         lines.append(f"within({name}, {i}, {j}, {d}).   % {c.points[j]} - {c.points[i]} <= {d} ticks")
-    if variables or c.holds:
+    if c.holds:
         body = ", ".join(f"fint(_, {q(h.predicate)}, {_args(h.args)}, _, _)" for h in c.holds)
         lines.append(f"bind({name}, {bterm}) :- {body}.")
     else:
         lines.append(f"bind({name}, u).")
-    holds_at: dict[int, list[str]] = {}
-    for h in c.holds:
-        holds_at.setdefault(order[h.point], []).append(f"fin({q(h.predicate)}, {_args(h.args)}, I)")
-    lines.append("% where each point may sit")
+    lines.append("% where each point may lie: the intersection of one interval per condition")
+    indexed: dict[str, None] = {}
     for k, p in enumerate(c.points):
-        conds = [f"{_UNARY_ATOM[kind]}({q(used[s].name)}, {kind}, _, I)" for s, kind in unary[k]]
-        conds += holds_at.get(k, [])
-        body = ", ".join([f"bind({name}, {bterm})", "seg(I, _, _)", *conds])
-        lines.append(f"adm({name}, {bterm}, {k}, I) :- {body}.   % {p}")
-    lines.append("% which segment boundaries consecutive points may straddle")
-    for k in range(len(c.points) - 1):
-        conds = []
-        for n, (s, kind) in enumerate(pair[k]):
-            ch = q(used[s].name)
-            conds.append(f"key({ch}, {kind}, X{n}, I), key({ch}, {kind}, X{n}, I+1)")
-        body = ", ".join(["seg(I+1, _, _)", *conds])
-        lines.append(f"same({name}, {k}, I) :- {body}.   % {c.points[k]} -> {c.points[k + 1]}")
+        conds = sorted(unary[k], key=lambda sk: _FAMILY_ORDER[sk[1]])
+        fams = [f"{kind}({q(used[s].name)})" for s, kind in conds]
+        ids: dict[tuple[str, str], str] = {}
+        for n, (s, kind) in enumerate(conds):
+            ids.setdefault((s, _KEY_OF[kind]), f"R{n}")
+        for h in c.holds:
+            if order[h.point] == k:
+                fams.append(f"fact({q(h.predicate)}, {_args(h.args)})")
+        if not fams:
+            fams = ["all"]
+        xin = [ids[key] for key in pair[k - 1]] if k > 0 else []
+        xout = [ids[key] for key in pair[k]] if k < len(c.points) - 1 else []
+        body = [f"bind({name}, {bterm})"]
+        for n, fam in enumerate(fams):
+            body.append(f"ivl({fam}, R{n}, S{n}, E{n})")
+            if len(fams) > 1:
+                body.append(f"ivb({fam}, R{n}, Bk)")
+                indexed[fam] = None
+        lo, hi = "S0", "E0"
+        for n in range(1, len(fams)):
+            body.append(f"S{n}x = ({lo}+S{n}+|{lo}-S{n}|)/2, E{n}x = ({hi}+E{n}-|{hi}-E{n}|)/2")
+            lo, hi = f"S{n}x", f"E{n}x"
+        if len(fams) > 1:
+            body.append(f"{lo} <= {hi}")
+        head = f"adm({name}, {bterm}, {k}, {lo}, {hi}, x({', '.join(xin)}), x({', '.join(xout)}))"
+        lines.append(f"% {p}: " + (", ".join(fams)))
+        lines.append(f"{head} :-\n    " + ", ".join(body) + ".")
+    for fam in indexed:
+        if fam.startswith("fact("):
+            lines.append(f"indexed_fact({fam[5:].split(',')[0]}).")
+        else:
+            lines.append(f"indexed({fam}).")
     return CompiledChronicle(c, used, bounds, variables, "\n".join(lines) + "\n")
 
 

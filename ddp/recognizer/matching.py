@@ -48,26 +48,17 @@ def extract(log: ActivationLog, program: Program) -> dict[str, Qualitative]:
     return {ch.name: qualitative(ch.signal, log.values(ch.signal), ch.params) for ch in program.channels}
 
 
-def segment_starts(quals: Iterable[Qualitative], n_ticks: int, facts: Iterable[FactInterval] = ()) -> np.ndarray:
-    """Starts of the segments: every run start of every channel and every fact interval bound."""
-    parts = [np.zeros(1, dtype=np.int64)]
-    parts += [q_.start for q_ in quals]
-    for f in facts:
-        end = n_ticks - 1 if f.end_tick is None else f.end_tick
-        parts.append(np.array([f.start_tick, end + 1], dtype=np.int64))
-    starts = np.unique(np.concatenate(parts))
-    return starts[(starts >= 0) & (starts < n_ticks)]
+def bucket_width(quals: Iterable[Qualitative], n_ticks: int) -> int:
+    """Width of the index buckets: about two mean run lengths (a few intervals per bucket)."""
+    runs = sum(int(q_.start.size) for q_ in quals)
+    return int(min(max(2 * n_ticks // max(runs, 1), 16), 1 << 16))
 
 
 def qualitative_facts(
-    quals: Mapping[str, Qualitative], n_ticks: int, facts: Iterable[FactInterval] = (), first_tick: int = 0
+    quals: Mapping[str, Qualitative], n_ticks: int, facts: Iterable[FactInterval] = ()
 ) -> str:
-    """The ASP facts: segments, valid runs, edges and fact intervals (never one per tick)."""
-    facts = [f for f in facts]
-    out: list[str] = []
-    starts = segment_starts(quals.values(), n_ticks, _clip(facts, n_ticks))
-    ends = np.concatenate((starts[1:] - 1, [n_ticks - 1]))
-    out += [f"seg({i},{a},{b})." for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist()))]
+    """The ASP facts: valid runs, edges and fact intervals (never one per tick)."""
+    out: list[str] = [f"ticks({n_ticks}).", f"#const w = {bucket_width(quals.values(), n_ticks)}."]
     for name, qu in quals.items():
         ch = q(name)
         for level, pred in ((H, "hi"), (L, "lo")):
@@ -82,20 +73,31 @@ def qualitative_facts(
                 qu.end[edges.target].tolist(),
             )
             out += [f"{pred}({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in rows]
-    for i, f in enumerate(_clip(facts, n_ticks)):
-        end = n_ticks - 1 if f.end_tick is None else f.end_tick
+    for i, f in enumerate(merge_facts(facts, n_ticks)):
         args = "(" + ",".join(q(a) for a in f.args) + ("," if len(f.args) == 1 else "") + ")"
-        out.append(f"fint({i},{q(f.predicate)},{args},{f.start_tick},{end}).")
+        out.append(f"fint({i},{q(f.predicate)},{args},{f.start_tick},{f.end_tick}).")
     return "\n".join(out) + "\n"
 
 
-def _clip(facts: list[FactInterval], n_ticks: int) -> list[FactInterval]:
-    out = []
+def merge_facts(facts: Iterable[FactInterval], n_ticks: int) -> list[FactInterval]:
+    """Fact intervals clipped to the log, overlapping or touching ones of an atom merged."""
+    by_atom: dict[tuple[str, tuple[str, ...]], list[tuple[int, int]]] = {}
     for f in facts:
         end = n_ticks - 1 if f.end_tick is None else min(f.end_tick, n_ticks - 1)
         start = max(f.start_tick, 0)
         if start <= end:
-            out.append(FactInterval(f.predicate, tuple(f.args), start, end))
+            by_atom.setdefault((f.predicate, tuple(f.args)), []).append((start, end))
+    out = []
+    for (pred, args), spans in by_atom.items():
+        spans.sort()
+        cur_s, cur_e = spans[0]
+        for s_, e_ in spans[1:]:
+            if s_ <= cur_e + 1:
+                cur_e = max(cur_e, e_)
+            else:
+                out.append(FactInterval(pred, args, cur_s, cur_e))
+                cur_s, cur_e = s_, e_
+        out.append(FactInterval(pred, args, cur_s, cur_e))
     return out
 
 

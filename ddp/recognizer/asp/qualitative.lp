@@ -1,36 +1,33 @@
-% Qualitative activations as intervals, and which segment lies in which.
+% Qualitative activations as intervals of ticks, and a coarse index to intersect them.
 %
-% Input facts (written by `ddp qa --asp`, one per run, edge or segment, never per tick):
-%   seg(I, Lo, Hi)                 segment I = ticks Lo..Hi; segments 0, 1, 2, ... tile the
-%                                  log; every run, edge and fact interval starts at a
-%                                  segment start and ends at a segment end
-%   hi(Ch, R, S, E)   lo(Ch, R, S, E)       valid H / L run R of channel Ch, ticks S..E
-%   rise(Ch, R, SL, T1, T2, EH)    rising edge leaving L run R (ticks SL..T1) into the
-%                                  H run T2..EH; fall(Ch, R, SH, T1, T2, EL) mirrored
-%   fint(F, P, Args, S, E)         fact interval F: P(Args) holds over ticks S..E
+% Input facts (written by `ddp qa --asp`: one per run, edge or fact, never one per tick):
+%   ticks(N)                        the log has ticks 0..N-1
+%   hi(Ch, R, S, E)  lo(Ch, R, S, E)        valid H / L run R of channel Ch: ticks S..E
+%   rise(Ch, R, SL, T1, T2, EH)     rising edge leaving L run R (ticks SL..T1) for the
+%                                   H run T2..EH;  fall(Ch, R, SH, T1, T2, EL) mirrored
+%   fint(F, P, Args, S, E)          fact interval F: P(Args) holds over ticks S..E
+%   #const w = ...                  bucket width (ticks) of the index below
 %
-% A point of a chronicle sits in a segment; what a segment lies in is all that matters.
+% ivl(Family, Id, S, E): the intervals a chronicle point can be asked to lie in.
+%   h(Ch), l(Ch)      a valid H / L run (Id = run)
+%   rs(Ch), fs(Ch)    the span of an edge: from the start of the run it leaves to the end
+%                     of the run it reaches (Id = the run it leaves)
+%   rl(Ch), rh(Ch)    the L run a rise leaves / the H run it reaches (Id as for rs)
+%   fh(Ch), fl(Ch)    the H run a fall leaves / the L run it reaches
+%   fact(P, Args)     an interval where the fact holds
+ivl(h(Ch), R, S, E) :- hi(Ch, R, S, E).
+ivl(l(Ch), R, S, E) :- lo(Ch, R, S, E).
+ivl(rs(Ch), R, S, E) :- rise(Ch, R, S, _, _, E).
+ivl(rl(Ch), R, S, T1) :- rise(Ch, R, S, T1, _, _).
+ivl(rh(Ch), R, T2, E) :- rise(Ch, R, _, _, T2, E).
+ivl(fs(Ch), R, S, E) :- fall(Ch, R, S, _, _, E).
+ivl(fh(Ch), R, S, T1) :- fall(Ch, R, S, T1, _, _).
+ivl(fl(Ch), R, T2, E) :- fall(Ch, R, _, _, T2, E).
+ivl(fact(P, Args), F, S, E) :- fint(F, P, Args, S, E).
+ivl(all, 0, 0, N-1) :- ticks(N).
 
-% key(Ch, Kind, Id, I): segment I lies in H run Id (h), L run Id (l), in the span of rising
-% edge Id (rs: from the start of its L run to the end of its H run) or of falling edge Id (fs).
-% Each walks from the run's first segment forward: linear in the number of segments.
-key(Ch, h, R, I) :- hi(Ch, R, S, _), seg(I, S, _).
-key(Ch, h, R, I+1) :- key(Ch, h, R, I), hi(Ch, R, _, E), seg(I+1, A, _), A <= E.
-key(Ch, l, R, I) :- lo(Ch, R, S, _), seg(I, S, _).
-key(Ch, l, R, I+1) :- key(Ch, l, R, I), lo(Ch, R, _, E), seg(I+1, A, _), A <= E.
-key(Ch, rs, R, I) :- rise(Ch, R, S, _, _, _), seg(I, S, _).
-key(Ch, rs, R, I+1) :- key(Ch, rs, R, I), rise(Ch, R, _, _, _, E), seg(I+1, A, _), A <= E.
-key(Ch, fs, R, I) :- fall(Ch, R, S, _, _, _), seg(I, S, _).
-key(Ch, fs, R, I+1) :- key(Ch, fs, R, I), fall(Ch, R, _, _, _, E), seg(I+1, A, _), A <= E.
-
-% The parts of an edge's span where a gestalt's endpoints go: rl / rh = the L run a rise
-% leaves and the H run it reaches; fh / fl likewise for a fall.
-part(Ch, rl, R, I) :- key(Ch, rs, R, I), rise(Ch, R, _, T1, _, _), seg(I, _, B), B <= T1.
-part(Ch, rh, R, I) :- key(Ch, rs, R, I), rise(Ch, R, _, _, T2, _), seg(I, A, _), A >= T2.
-part(Ch, fh, R, I) :- key(Ch, fs, R, I), fall(Ch, R, _, T1, _, _), seg(I, _, B), B <= T1.
-part(Ch, fl, R, I) :- key(Ch, fs, R, I), fall(Ch, R, _, _, T2, _), seg(I, A, _), A >= T2.
-
-% fin(P, Args, I): P(Args) holds over all of segment I.
-finr(F, I) :- fint(F, _, _, S, _), seg(I, S, _).
-finr(F, I+1) :- finr(F, I), fint(F, _, _, _, E), seg(I+1, A, _), A <= E.
-fin(P, Args, I) :- finr(F, I), fint(F, P, Args, _, _).
+% ivb(Family, Id, Bucket): the interval meets bucket Bucket = tick / w. Intervals that
+% intersect share the bucket of the intersection's first tick, so joins of intervals go
+% through a shared bucket (a few candidates each), never through all pairs.
+ivb(X, R, S/w..E/w) :- ivl(X, R, S, E), indexed(X).
+indexed(fact(P, Args)) :- ivl(fact(P, Args), _, _, _), indexed_fact(P).
