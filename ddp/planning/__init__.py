@@ -1,0 +1,56 @@
+"""PDDL planning through unified-planning: read, plan with any installed engine, validate.
+
+The data flow is in the file list: ``pddl_files`` (read PDDL, errors with positions) →
+``planners`` (engines by name, timeouts, validation) → ``result`` (``PlanResult``);
+``state`` builds a problem from believed atoms; ``office_problems`` generates the office
+domain's problems.
+
+    from ddp.planning import plan, plan_problem
+    result = plan("domains/pddl/office/domain.pddl", "domains/pddl/office/problems/office-5.pddl")
+    result.actions   # ['(go-to-door roomb)', '(go-in-rm roomb)', ...]
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+_LAZY = {
+    "plan": "ddp.planning.planners",
+    "plan_problem": "ddp.planning.planners",
+    "list_planners": "ddp.planning.planners",
+    "validate": "ddp.planning.planners",
+    "UnknownPlanner": "ddp.planning.planners",
+    "DEFAULT_PLANNER": "ddp.planning.planners",
+    "PlanResult": "ddp.planning.result",
+    "read_problem": "ddp.planning.pddl_files",
+    "read_domain": "ddp.planning.pddl_files",
+    "with_initial_state": "ddp.planning.state",
+    "goal_atoms": "ddp.planning.state",
+    "initial_atoms": "ddp.planning.state",
+    "office_problem": "ddp.planning.office_problems",
+}
+
+if TYPE_CHECKING:
+    from ddp.planning.office_problems import office_problem  # noqa: F401
+    from ddp.planning.pddl_files import read_domain, read_problem  # noqa: F401
+    from ddp.planning.planners import (  # noqa: F401
+        DEFAULT_PLANNER,
+        UnknownPlanner,
+        list_planners,
+        plan,
+        plan_problem,
+        validate,
+    )
+    from ddp.planning.result import PlanResult  # noqa: F401
+    from ddp.planning.state import goal_atoms, initial_atoms, with_initial_state  # noqa: F401
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'ddp.planning' has no attribute {name!r}")
+
+
+__all__ = sorted(_LAZY)

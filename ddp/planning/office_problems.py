@@ -1,0 +1,110 @@
+"""Office mail-delivery problems of any size for ``domains/pddl/office/domain.pddl``.
+
+Rooms are ``rooma``, ``roomb``, ... (``roomaa`` after ``roomz``), each with one door
+``doora``, ``doorb``, ... opening on the corridor, matching arena names. Letters lie in
+rooms and are addressed to other rooms; the goal is every letter delivered. Placement is
+drawn from a seeded ``numpy.random.Generator``, so a size and a seed fix the problem.
+
+``python -m ddp.planning.office_problems [DIR]`` writes ``office-{2,5,20,50}.pddl``.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+DOMAIN_DIR = Path(__file__).resolve().parents[2] / "domains" / "pddl" / "office"
+STANDARD_SIZES = (2, 5, 20, 50)
+
+
+def suffix(index: int) -> str:
+    """0 → ``a``, 25 → ``z``, 26 → ``aa`` (spreadsheet-style column names)."""
+    letters = ""
+    index += 1
+    while index:
+        index, rest = divmod(index - 1, 26)
+        letters = chr(ord("a") + rest) + letters
+    return letters
+
+
+@dataclass(frozen=True)
+class OfficeProblem:
+    """One problem as plain data; ``to_pddl()`` gives its text."""
+
+    name: str
+    rooms: tuple[str, ...]
+    doors: tuple[str, ...]
+    letters: dict[str, tuple[str, str]]  # letter -> (room it lies in, destination room)
+    start: str = "corridor"  # "corridor", or a room the robot starts in
+
+    def init(self) -> list[str]:
+        facts = ["(in-corridor)"] if self.start == "corridor" else [f"(in-room {self.start})"]
+        facts += [f"(door-of {d} {r})" for d, r in zip(self.doors, self.rooms, strict=True)]
+        for letter, (here, there) in self.letters.items():
+            facts += [f"(letter-at {letter} {here})", f"(destination {letter} {there})"]
+        return facts
+
+    def goals(self) -> list[str]:
+        return [f"(delivered {letter})" for letter in self.letters]
+
+    def to_pddl(self) -> str:
+        def block(items: list[str], per_line: int) -> str:
+            rows = [" ".join(items[i : i + per_line]) for i in range(0, len(items), per_line)]
+            return "\n    ".join(rows)
+
+        objects = [
+            block(list(self.rooms), 10) + " - room",
+            block(list(self.doors), 10) + " - door",
+        ]
+        if self.letters:
+            objects.append(block(list(self.letters), 10) + " - letter")
+        return (
+            f"; {len(self.rooms)} rooms on one corridor, letters to deliver: {len(self.letters)}.\n"
+            f"(define (problem {self.name})\n"
+            "  (:domain office)\n"
+            "  (:objects\n    " + "\n    ".join(objects) + ")\n"
+            "  (:init\n    " + block(self.init(), 4) + ")\n"
+            "  (:goal (and\n    " + block(self.goals(), 4) + ")))\n"
+        )
+
+
+def office_problem(
+    rooms: int, letters: int | None = None, seed: int = 0, start: str = "corridor"
+) -> OfficeProblem:
+    """A problem with ``rooms`` rooms (>= 2) and ``letters`` letters.
+
+    By default there are ``rooms // 2`` letters below 10 rooms and ``rooms // 5`` from 10 on.
+    """
+    if rooms < 2:
+        raise ValueError("an office problem needs at least 2 rooms")
+    count = max(1, rooms // 2 if rooms < 10 else rooms // 5) if letters is None else letters
+    names = tuple(f"room{suffix(i)}" for i in range(rooms))
+    doors = tuple(f"door{suffix(i)}" for i in range(rooms))
+    if start != "corridor" and start not in names:
+        raise ValueError(f"start {start!r} is neither 'corridor' nor a room")
+    rng = np.random.default_rng(seed)
+    placed = {}
+    for k in range(count):
+        here, there = rng.choice(rooms, size=2, replace=False)
+        placed[f"letter{k + 1}"] = (names[int(here)], names[int(there)])
+    return OfficeProblem(f"office-{rooms}", names, doors, placed, start)
+
+
+def write_standard_problems(directory: Path | None = None) -> list[Path]:
+    """Write ``office-{2,5,20,50}.pddl`` (seed 0) into ``directory``."""
+    target = directory or DOMAIN_DIR / "problems"
+    target.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for size in STANDARD_SIZES:
+        path = target / f"office-{size}.pddl"
+        path.write_text(office_problem(size).to_pddl(), encoding="utf-8")
+        paths.append(path)
+    return paths
+
+
+if __name__ == "__main__":
+    for written in write_standard_problems(Path(sys.argv[1]) if len(sys.argv) > 1 else None):
+        print(written)

@@ -1,0 +1,109 @@
+"""Reading PDDL files with unified-planning, turning its exceptions into ``InputError``.
+
+unified-planning's ``PDDLReader`` reports syntax errors as pyparsing exceptions (with line
+and column), semantic ones (undefined predicate or object, wrong arity) as ``SyntaxError``
+whose message holds ``line: L, col C``, and unknown types as a bare ``KeyError``. The domain
+is parsed on its own first so that an error is attributed to the right file. Parsed
+problems are cached by path and modification time; callers get a copy they may change.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ddp.errors import InputError
+
+if TYPE_CHECKING:
+    import unified_planning.model as up_model
+
+_LINE_COL = re.compile(r"line:?\s*(\d+),\s*col:?\s*(\d+)")
+
+
+def quiet_environment() -> None:
+    """No credits banner on stdout (unified-planning prints one per engine by default)."""
+    from unified_planning.shortcuts import get_environment
+
+    get_environment().credits_stream = None
+
+
+def read_domain(domain: str | Path) -> up_model.Problem:
+    """The domain alone (a problem without objects, initial state or goals)."""
+    path = Path(domain)
+    return _read_cached(str(path), _mtime(path), None, 0.0).clone()
+
+
+def read_problem(domain: str | Path, problem: str | Path) -> up_model.Problem:
+    """Parse a domain and a problem file; ``InputError`` (FILE:LINE:COL) when malformed."""
+    dpath, ppath = Path(domain), Path(problem)
+    _read_cached(str(dpath), _mtime(dpath), None, 0.0)  # errors here name the domain file
+    return _read_cached(str(dpath), _mtime(dpath), str(ppath), _mtime(ppath)).clone()
+
+
+def _mtime(path: Path) -> float:
+    try:
+        return path.stat().st_mtime
+    except OSError as exc:
+        raise InputError(path, f"cannot read: {exc.strerror or exc}") from None
+
+
+@lru_cache(maxsize=32)
+def _read_cached(
+    domain: str, _dmtime: float, problem: str | None, _pmtime: float
+) -> up_model.Problem:
+    from unified_planning.io import PDDLReader
+
+    quiet_environment()
+    blamed = problem if problem is not None else domain
+    try:
+        return PDDLReader().parse_problem(domain, problem)
+    except Exception as exc:  # the reader raises many unrelated types; map them all
+        raise _input_error(exc, Path(blamed)) from None
+
+
+def _input_error(exc: Exception, path: Path) -> InputError:
+    """Locate the reader's complaint in the file's text."""
+    lineno = getattr(exc, "lineno", None)
+    col = getattr(exc, "col", None)
+    message = _clean(getattr(exc, "msg", None) or str(exc))
+    if isinstance(lineno, int) and isinstance(col, int):  # pyparsing
+        return InputError(path, f"PDDL syntax: {message}", lineno, col)
+    match = _LINE_COL.search(str(exc))
+    if match:
+        text = _LINE_COL.split(str(exc))[0]
+        text = re.sub(r"\s*(found at|[Ff]rom|Error from)\s*$", "", text.strip())
+        return InputError(path, _clean(text), int(match.group(1)), int(match.group(2)))
+    if isinstance(exc, KeyError) and exc.args:
+        name = str(exc.args[0])
+        line, col = _find_word(path, name)
+        return InputError(path, f"undefined name {name!r} (a type, object or predicate)", line, col)
+    line, col = 1, 1
+    for word in re.findall(r"'([A-Za-z][\w-]*)'", str(exc)):
+        line, col = _find_word(path, word)
+        if (line, col) != (1, 1):
+            break
+    return InputError(path, f"cannot read PDDL: {message}", line, col)
+
+
+def _clean(text: str) -> str:
+    text = re.sub(r"^UP\w*Error\('(.*)'\)$", r"\1", text.strip(), flags=re.S)
+    text = re.sub(r"UP\w*Error\('(.*?)'\)", r"\1", text)
+    text = re.sub(r"\s*\(at char \d+\), \(line:\d+, col:\d+\)", "", text)
+    return " ".join(text.split())
+
+
+def _find_word(path: Path, word: str) -> tuple[int, int]:
+    """1-based line and column of ``word`` as a whole PDDL token outside comments."""
+    try:
+        lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return 1, 1
+    token = re.compile(rf"(?<![\w?-]){re.escape(word)}(?![\w-])", re.IGNORECASE)
+    for number, line in enumerate(lines, start=1):
+        code = line.split(";", 1)[0]
+        match = token.search(code)
+        if match:
+            return number, match.start() + 1
+    return 1, 1

@@ -1,0 +1,237 @@
+"""Calling off-the-shelf planners through unified-planning, validating every plan.
+
+Any one-shot planner unified-planning finds can be named (``fast-downward`` by default,
+``pyperplan``, ...). Planners that cannot handle negative preconditions get the problem
+compiled by unified-planning first and the plan mapped back. Planners without a timeout
+of their own (pyperplan runs in-process) are run in a forked child that is killed at the
+deadline. Every plan is checked by unified-planning's ``PlanValidator`` against the
+original problem before it is returned.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import multiprocessing
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ddp.planning.pddl_files import quiet_environment, read_problem
+from ddp.planning.result import ERROR, SOLVED, TIMEOUT, UNSOLVABLE, UNSUPPORTED, PlanResult
+
+if TYPE_CHECKING:
+    import unified_planning.model as up_model
+    import unified_planning.plans as up_plans
+
+DEFAULT_PLANNER = "fast-downward"
+
+_engines: dict[str, Any] = {}
+_validators: dict[Any, Any] = {}
+
+
+class UnknownPlanner(ValueError):
+    """The planner name is not one unified-planning knows; ``names`` lists those it does."""
+
+    def __init__(self, name: str, names: list[str]) -> None:
+        self.name, self.names = name, names
+        super().__init__(f"unknown planner {name!r}; available: {', '.join(names)}")
+
+
+def list_planners() -> list[str]:
+    """Names of the installed one-shot planners (meta-engines like ``replanner[..]`` left out)."""
+    from unified_planning.shortcuts import get_environment
+
+    quiet_environment()
+    factory = get_environment().factory
+    names = []
+    for name in factory.engines:
+        if "[" in name:
+            continue
+        with contextlib.suppress(Exception):  # an engine that fails to load is not available
+            if factory.engine(name).is_oneshot_planner():
+                names.append(name)
+    return names
+
+
+def plan(
+    domain: str | Path,
+    problem: str | Path | up_model.Problem,
+    planner: str = DEFAULT_PLANNER,
+    timeout_s: float | None = None,
+) -> PlanResult:
+    """Plan for a PDDL domain and problem file (or an already built problem).
+
+    Raises ``InputError`` for malformed PDDL and ``UnknownPlanner`` for a bad name;
+    "no plan" is a result (``status`` unsolvable / timeout / ...), never an exception.
+    """
+    if not isinstance(problem, (str, Path)):
+        return plan_problem(problem, planner, timeout_s)
+    return plan_problem(read_problem(domain, problem), planner, timeout_s)
+
+
+def plan_problem(
+    problem: up_model.Problem, planner: str = DEFAULT_PLANNER, timeout_s: float | None = None
+) -> PlanResult:
+    """Plan for a unified-planning problem (e.g. the belief base's current state)."""
+    start = time.perf_counter()
+    engine = _engine(planner)
+    try:
+        solved_for, back = _compiled_for(engine, problem)
+    except _Unsupported as exc:
+        return PlanResult(UNSUPPORTED, planner, [], time.perf_counter() - start, str(exc))
+    if timeout_s is not None and not _has_own_timeout(engine):
+        status, found, message = _solve_in_child(planner, solved_for, timeout_s)
+    else:
+        status, found, message = _solve(engine, solved_for, timeout_s)
+    if status != SOLVED or found is None:
+        return PlanResult(status, planner, [], time.perf_counter() - start, message)
+    if back is not None:
+        found = found.replace_action_instances(back)
+    valid, why = _validate(problem, found)
+    if not valid:
+        return PlanResult(
+            ERROR, planner, [], time.perf_counter() - start, f"plan failed validation: {why}"
+        )
+    actions = [action_to_pddl(a) for a in found.actions]
+    return PlanResult(SOLVED, planner, actions, time.perf_counter() - start, message)
+
+
+def action_to_pddl(action: Any) -> str:
+    """``(go-in-rm roomb)`` for a unified-planning action instance."""
+    words = [action.action.name, *(str(p) for p in action.actual_parameters)]
+    return "(" + " ".join(words) + ")"
+
+
+def plan_from_pddl(problem: up_model.Problem, actions: list[str]) -> up_plans.SequentialPlan:
+    """The unified-planning plan for actions written ``(go-in-rm roomb)``."""
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    steps = []
+    for text in actions:
+        name, *args = text.strip().strip("()").split()
+        steps.append(ActionInstance(problem.action(name), [problem.object(a) for a in args]))
+    return SequentialPlan(steps)
+
+
+def validate(problem: up_model.Problem, actions: list[str]) -> tuple[bool, str]:
+    """Check actions in PDDL syntax against a problem; (valid, reason)."""
+    try:
+        found = plan_from_pddl(problem, actions)
+    except Exception as exc:  # unknown action or object
+        return False, str(exc)
+    return _validate(problem, found)
+
+
+class _Unsupported(Exception):
+    pass
+
+
+def _engine(name: str) -> Any:
+    if name in _engines:
+        return _engines[name]
+    names = list_planners()
+    if name not in names:
+        raise UnknownPlanner(name, names)
+    from unified_planning.shortcuts import OneshotPlanner
+
+    engine = OneshotPlanner(name=name)
+    engine.skip_checks = True  # plan_problem checks support itself (no warnings on stderr)
+    _engines[name] = engine
+    return engine
+
+
+def _has_own_timeout(engine: Any) -> bool:
+    from unified_planning.engines.pddl_planner import PDDLPlanner
+
+    return isinstance(engine, PDDLPlanner)
+
+
+def _compiled_for(engine: Any, problem: up_model.Problem) -> tuple[up_model.Problem, Any]:
+    """The problem in a form the engine supports, with the plan map-back (or None)."""
+    if engine.supports(problem.kind):
+        return problem, None
+    from unified_planning.engines import CompilationKind
+    from unified_planning.shortcuts import Compiler
+
+    kind = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
+    if problem.kind.has_negative_conditions():
+        with Compiler(problem_kind=problem.kind, compilation_kind=kind) as compiler:
+            compiled = compiler.compile(problem, kind)
+        if engine.supports(compiled.problem.kind):
+            return compiled.problem, compiled.map_back_action_instance
+    features = ", ".join(sorted(str(f).lower() for f in problem.kind.features))
+    raise _Unsupported(f"{engine.name} cannot handle this problem ({features})")
+
+
+def _status(result: Any) -> tuple[str, str]:
+    from unified_planning.engines import PlanGenerationResultStatus as S
+
+    status = result.status
+    if status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY) and result.plan is not None:
+        return SOLVED, ""
+    if status in (S.UNSOLVABLE_PROVEN, S.UNSOLVABLE_INCOMPLETELY):
+        return UNSOLVABLE, "the planner found no plan (unsolvable)"
+    if status == S.TIMEOUT:
+        return TIMEOUT, "the planner timed out"
+    if status == S.UNSUPPORTED_PROBLEM:
+        return UNSUPPORTED, "the planner does not support this problem"
+    log = " ".join(str(m.message) for m in (result.log_messages or []))[-300:]
+    return ERROR, f"planner failed ({status.name}){': ' + log if log else ''}"
+
+
+def _solve(engine: Any, problem: up_model.Problem, timeout_s: float | None) -> tuple:
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):  # no planner chatter on stdout
+            result = engine.solve(problem, timeout=timeout_s)
+    except Exception as exc:  # a planner failure is a result, not a crash
+        return ERROR, None, f"planner failed: {type(exc).__name__}: {exc}"
+    status, message = _status(result)
+    return status, result.plan, message
+
+
+def _child_solve(conn: Any, planner: str, problem: up_model.Problem) -> None:
+    status, found, message = _solve(_engine(planner), problem, None)
+    actions = [action_to_pddl(a) for a in found.actions] if found is not None else None
+    conn.send((status, actions, message))
+    conn.close()
+
+
+def _solve_in_child(planner: str, problem: up_model.Problem, timeout_s: float) -> tuple:
+    context = multiprocessing.get_context("fork")
+    receiver, sender = context.Pipe(duplex=False)
+    child = context.Process(target=_child_solve, args=(sender, planner, problem), daemon=True)
+    child.start()
+    sender.close()
+    try:
+        if not receiver.poll(max(timeout_s, 0.0)):
+            return TIMEOUT, None, f"the planner timed out after {timeout_s:g} s"
+        status, actions, message = receiver.recv()
+    except EOFError:
+        return ERROR, None, "the planner process died"
+    finally:
+        if child.is_alive():
+            child.kill()
+        child.join()
+        receiver.close()
+    found = plan_from_pddl(problem, actions) if actions is not None else None
+    return status, found, message
+
+
+def _validate(problem: up_model.Problem, found: Any) -> tuple[bool, str]:
+    from unified_planning.engines import ValidationResultStatus
+    from unified_planning.shortcuts import PlanValidator
+
+    key = (problem.kind, found.kind)
+    if key not in _validators:
+        validator = PlanValidator(problem_kind=problem.kind, plan_kind=found.kind)
+        validator.skip_checks = True
+        _validators[key] = validator
+    try:
+        result = _validators[key].validate(problem, found)
+    except Exception as exc:
+        return False, f"{type(exc).__name__}: {exc}"
+    if result.status == ValidationResultStatus.VALID:
+        return True, ""
+    reason = getattr(result, "reason", None) or getattr(result, "inapplicable_action", None)
+    return False, str(reason or result.status.name)
