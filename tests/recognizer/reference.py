@@ -36,6 +36,10 @@ class Params:
 class Chron:
     """A chronicle in plain data: point names in order, gestalts, bounds, fact point.
 
+    ``holds``: ``(predicate, args, point index or None)`` — a belief-base fact that must hold
+    at that point's tick (None: the recognition point); args starting with ``?`` are
+    variables.  ``fact_args``: the fact's arguments (variables or constants).
+
     ``gestalts``: ``(i, j, ((kind, signal), ...))`` over ``[points[i], points[j]]``, ``i < j``.
     ``bounds``: ``(i, j, D)`` meaning ``t_j - t_i <= D`` ticks.  ``fact_point``: an index, or
     ``None`` for "dated at the recognition point".
@@ -47,6 +51,8 @@ class Chron:
     bounds: tuple[tuple[int, int, int], ...] = ()
     fact_point: int | None = None
     fact: str | None = None
+    holds: tuple[tuple[str, tuple[str, ...], int | None], ...] = ()
+    fact_args: tuple[str, ...] = ()
 
     @property
     def signals(self) -> list[str]:
@@ -419,6 +425,93 @@ def max_min_duration(params: Mapping[str, Params], chron: Chron) -> int:
 
 
 # ---------------------------------------------------------------------------------------
+# Belief-base facts: ``holds P(args) [at p]`` and parameterized facts
+# ---------------------------------------------------------------------------------------
+
+# A fact interval: (predicate, args, start tick, end tick inclusive or None = still holds).
+Fact = tuple[str, tuple[str, ...], int, "int | None"]
+
+
+def variables(chron: Chron) -> list[str]:
+    seen: dict[str, None] = {}
+    for _, args, _ in chron.holds:
+        for a in args:
+            if a.startswith("?"):
+                seen.setdefault(a, None)
+    return list(seen)
+
+
+def holds_mask(facts: Iterable[Fact], pred: str, args: tuple[str, ...], n_ticks: int) -> np.ndarray:
+    """Ticks at which the ground atom ``pred(args)`` holds according to ``facts``."""
+    mask = np.zeros(n_ticks, dtype=bool)
+    for fp, fargs, start, end in facts:
+        if fp == pred and tuple(fargs) == tuple(args):
+            last = n_ticks - 1 if end is None else min(end, n_ticks - 1)
+            if start <= last:
+                mask[max(start, 0) : last + 1] = True
+    return mask
+
+
+def recognize_with_facts(
+    data: Mapping[str, Sequence[float]],
+    params: Mapping[str, Params],
+    chron: Chron,
+    facts: Sequence[Fact],
+) -> list[tuple[tuple[str, ...], RefOccurrence]]:
+    """Occurrences per binding of the variables: ``(fact args, occurrence)``, by tick.
+
+    Every binding of the variables to constants named in the facts is tried; for each, a
+    ``holds`` restricts its point to the ticks where its ground atom holds, and the
+    occurrences are the maximal runs of that binding's recognition ticks.
+    """
+    n_ticks = len(next(iter(data.values())))
+    consts = sorted({a for _, args, _, _ in facts for a in args})
+    tables = build_tables(data, params, chron)
+    out: list[tuple[tuple[str, ...], RefOccurrence]] = []
+    var = variables(chron)
+    for values in itertools.product(consts, repeat=len(var)):
+        env = dict(zip(var, values, strict=True))
+        allowed: dict[int, np.ndarray] = {}
+        for pred, args, point in chron.holds:
+            k = chron.n if point is None else point
+            ground = tuple(env.get(a, a) for a in args)
+            m = holds_mask(facts, pred, ground, n_ticks)
+            allowed[k] = allowed.get(k, np.ones(n_ticks, dtype=bool)) & m
+        fact_args = tuple(env.get(a, a) for a in chron.fact_args)
+        for o in occurrences_from(solve(data, params, chron, allowed=allowed, tables=tables)):
+            out.append((fact_args, o))
+    return sorted(out, key=lambda r: (r[1].tick, r[0]))
+
+
+def witness_problems_with_facts(
+    data: Mapping[str, Sequence[float]],
+    params: Mapping[str, Params],
+    chron: Chron,
+    assignment: Sequence[int],
+    facts: Sequence[Fact],
+    fact_args: tuple[str, ...],
+) -> list[str]:
+    """Like :func:`witness_problems`, plus: some binding giving ``fact_args`` satisfies every
+    ``holds`` at the assignment's ticks."""
+    errs = witness_problems(data, params, chron, assignment)
+    n_ticks = len(next(iter(data.values())))
+    consts = sorted({a for _, args, _, _ in facts for a in args})
+    var = variables(chron)
+    for values in itertools.product(consts, repeat=len(var)):
+        env = dict(zip(var, values, strict=True))
+        if tuple(env.get(a, a) for a in chron.fact_args) != tuple(fact_args):
+            continue
+        if all(
+            holds_mask(facts, pred, tuple(env.get(a, a) for a in args), n_ticks)[
+                assignment[chron.n if point is None else point]
+            ]
+            for pred, args, point in chron.holds
+        ):
+            return errs
+    return [*errs, f"no binding with fact args {fact_args} satisfies the holds statements"]
+
+
+# ---------------------------------------------------------------------------------------
 # Rendering to the chronicle language
 # ---------------------------------------------------------------------------------------
 
@@ -452,8 +545,13 @@ def render(
         if trigger and c.name in trigger:
             k, s = trigger[c.name]
             lines.append(f"  trigger {k}({s})")
-        if c.fact_point is not None or c.fact is not None:
+        for pred, args, point in c.holds:
+            at = "" if point is None else f" at {c.points[point]}"
+            lines.append(f"  holds {pred}({', '.join(args)}){at}")
+        if c.fact_point is not None or c.fact is not None or c.fact_args:
             fact = c.fact or c.name
+            if c.fact_args:
+                fact += f"({', '.join(c.fact_args)})"
             at = c.points[c.n if c.fact_point is None else c.fact_point]
             lines.append(f"  fact {fact} at {at}")
         lines.append("end")

@@ -164,3 +164,72 @@ def run_online(chronicles, case: Case) -> list:
     for o in rec.finish():
         out.append((None, o))
     return out
+
+
+# ---------------------------------------------------------------------------------------
+# Parameterized chronicles and belief-base facts
+# ---------------------------------------------------------------------------------------
+
+ARITY = {"At": 1, "DoorOf": 2}
+CONSTANTS = ("da", "ra")
+VARIABLES = ("?x", "?y")
+
+
+@st.composite
+def fact_cases(draw: st.DrawFn) -> tuple[Case, list]:
+    """A one-chronicle case with ``holds`` statements, and fact intervals over the log."""
+    from dataclasses import replace
+
+    case = draw(cases(max_chronicles=1))
+    chron = case.chrons[0]
+    holds = []
+    for _ in range(draw(st.integers(1, 2))):
+        pred = draw(st.sampled_from(sorted(ARITY)))
+        args = tuple(draw(st.sampled_from(VARIABLES + CONSTANTS[:1])) for _ in range(ARITY[pred]))
+        point = draw(st.one_of(st.none(), st.integers(0, chron.n)))
+        holds.append((pred, args, point))
+    used: dict[str, None] = {}
+    for _, args, _ in holds:
+        for a in args:
+            if a.startswith("?"):
+                used.setdefault(a, None)
+    chron = replace(chron, holds=tuple(holds), fact="Seen", fact_args=tuple(used))
+    n = case.n_ticks
+
+    def interval() -> tuple[int, int | None]:
+        start = draw(st.integers(0, n // 2))
+        return start, draw(st.one_of(st.none(), st.none(), st.integers(start, n - 1)))
+
+    facts = []
+    for _ in range(draw(st.integers(1, 2))):  # bindings the holds statements can match
+        env = {v: draw(st.sampled_from(CONSTANTS)) for v in used}
+        for pred, args, _ in holds:
+            if draw(st.integers(0, 9)) < 8:
+                facts.append((pred, tuple(env.get(a, a) for a in args), *interval()))
+    for _ in range(draw(st.integers(0, 3))):  # and some unrelated ones
+        pred = draw(st.sampled_from(sorted(ARITY)))
+        args = tuple(draw(st.sampled_from(CONSTANTS)) for _ in range(ARITY[pred]))
+        facts.append((pred, args, *interval()))
+    return Case(case.data, case.params, (chron,), case.dt_s), facts
+
+
+def run_online_with_facts(chronicles, case: Case, facts) -> list:
+    """Like :func:`run_online`, asserting each fact at its start tick (before that tick's
+    push) and retracting it right after the push of its end tick."""
+    from ddp.recognizer import OnlineRecognizer
+
+    rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
+    rows = np.column_stack([case.data[s] for s in case.signals])
+    out = []
+    for i in range(case.n_ticks):
+        for pred, args, start, _ in facts:
+            if start == i:
+                rec.assert_fact(pred, args, i)
+        for o in rec.push(rows[i]):
+            out.append((i, o))
+        for pred, args, _, end in facts:
+            if end == i:
+                rec.retract_fact(pred, args, i)
+    for o in rec.finish():
+        out.append((None, o))
+    return out
