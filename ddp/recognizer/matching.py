@@ -48,31 +48,57 @@ def extract(log: ActivationLog, program: Program) -> dict[str, Qualitative]:
     return {ch.name: qualitative(ch.signal, log.values(ch.signal), ch.params) for ch in program.channels}
 
 
-def bucket_width(quals: Iterable[Qualitative], n_ticks: int) -> int:
+@dataclass(frozen=True)
+class ChannelFacts:
+    """One channel's valid runs ``(id, start, end)`` and edges ``(id, SL, T1, T2, EH)``."""
+
+    hi: list[tuple[int, int, int]]
+    lo: list[tuple[int, int, int]]
+    rise: list[tuple[int, int, int, int, int]]
+    fall: list[tuple[int, int, int, int, int]]
+
+    @classmethod
+    def of(cls, qu: Qualitative) -> ChannelFacts:
+        def runs(level: int) -> list:
+            idx, s, e = qu.runs(level)
+            return list(zip(idx.tolist(), s.tolist(), e.tolist()))
+
+        def edges(ed) -> list:
+            return list(
+                zip(
+                    ed.run.tolist(),
+                    qu.start[ed.run].tolist(),
+                    ed.t1.tolist(),
+                    ed.t2.tolist(),
+                    qu.end[ed.target].tolist(),
+                )
+            )
+
+        return cls(runs(H), runs(L), edges(qu.rise), edges(qu.fall))
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.hi) + len(self.lo)
+
+
+def bucket_width(n_runs: int, n_ticks: int) -> int:
     """Width of the index buckets: about two mean run lengths (a few intervals per bucket)."""
-    runs = sum(int(q_.start.size) for q_ in quals)
-    return int(min(max(2 * n_ticks // max(runs, 1), 16), 1 << 16))
+    return int(min(max(2 * n_ticks // max(n_runs, 1), 16), 1 << 16))
 
 
 def qualitative_facts(
-    quals: Mapping[str, Qualitative], n_ticks: int, facts: Iterable[FactInterval] = ()
+    quals: Mapping[str, Qualitative | ChannelFacts], n_ticks: int, facts: Iterable[FactInterval] = ()
 ) -> str:
     """The ASP facts: valid runs, edges and fact intervals (never one per tick)."""
-    out: list[str] = [f"ticks({n_ticks}).", f"#const w = {bucket_width(quals.values(), n_ticks)}."]
-    for name, qu in quals.items():
+    chans = {k: v if isinstance(v, ChannelFacts) else ChannelFacts.of(v) for k, v in quals.items()}
+    width = bucket_width(sum(c.n_runs for c in chans.values()), n_ticks)
+    out: list[str] = [f"ticks({n_ticks}).", f"#const w = {width}."]
+    for name, cf in chans.items():
         ch = q(name)
-        for level, pred in ((H, "hi"), (L, "lo")):
-            idx, s, e = qu.runs(level)
-            out += [f"{pred}({ch},{r},{a},{b})." for r, a, b in zip(idx.tolist(), s.tolist(), e.tolist())]
-        for edges, pred in ((qu.rise, "rise"), (qu.fall, "fall")):
-            rows = zip(
-                edges.run.tolist(),
-                qu.start[edges.run].tolist(),
-                edges.t1.tolist(),
-                edges.t2.tolist(),
-                qu.end[edges.target].tolist(),
-            )
-            out += [f"{pred}({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in rows]
+        out += [f"hi({ch},{r},{a},{b})." for r, a, b in cf.hi]
+        out += [f"lo({ch},{r},{a},{b})." for r, a, b in cf.lo]
+        out += [f"rise({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in cf.rise]
+        out += [f"fall({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in cf.fall]
     for i, f in enumerate(merge_facts(facts, n_ticks)):
         args = "(" + ",".join(q(a) for a in f.args) + ("," if len(f.args) == 1 else "") + ")"
         out.append(f"fint({i},{q(f.predicate)},{args},{f.start_tick},{f.end_tick}).")
