@@ -93,7 +93,7 @@ class Scenario:
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read a scenario folder (or its scenario.toml); InputError on bad content."""
-    from ddp.sim.arena import _Locator
+    from ddp.sim.arena import _Locator, toml_error
 
     p = Path(path)
     file = p / "scenario.toml" if p.is_dir() else p
@@ -103,12 +103,7 @@ def load_scenario(path: str | Path) -> Scenario:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(
-            file,
-            f"malformed TOML: {getattr(exc, 'msg', str(exc))}",
-            getattr(exc, "lineno", 1) or 1,
-            getattr(exc, "colno", 1) or 1,
-        ) from None
+        raise toml_error(exc, text, file) from None
     loc = _Locator(text)
 
     def fail(section: str, key: str | None, message: str) -> InputError:

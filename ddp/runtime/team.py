@@ -24,7 +24,9 @@ class TeamVariables:
     def export(self, owner: str, name: str, value: float = 0.0) -> None:
         """Declare ``name`` as exported by ``owner`` (once)."""
         if name in self._owners and self._owners[name] != owner:
-            raise PermissionError(f"team variable '{name}' is already exported by {self._owners[name]}")
+            raise PermissionError(
+                f"team variable '{name}' is already exported by {self._owners[name]}"
+            )
         self._owners[name] = owner
         self._values[name] = float(value)
 

@@ -175,6 +175,21 @@ def point_in_polygon(x: float, y: float, polygon: Sequence[Point]) -> bool:
     return inside
 
 
+def toml_error(exc: Exception, text: str, path: Path | None) -> InputError:
+    """An InputError at the line and column of a tomllib decode error."""
+    line = getattr(exc, "lineno", None)
+    col = getattr(exc, "colno", None)
+    message = getattr(exc, "msg", None) or str(exc)
+    m = re.search(r"\s*\(at line (\d+), column (\d+)\)$", message)
+    if m:
+        line, col = line or int(m.group(1)), col or int(m.group(2))
+        message = message[: m.start()]
+    elif message.endswith("(at end of document)"):
+        line, col = line or max(1, len(text.splitlines())), col or 1
+        message = message[: -len("(at end of document)")].rstrip()
+    return InputError(path, f"malformed TOML: {message}", line or 1, col or 1)
+
+
 class _Locator:
     """Finds the line of a table or key in TOML text (tomllib keeps no positions)."""
 
@@ -288,10 +303,7 @@ def parse_arena(text: str, path: str | Path | None = None) -> Arena:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        line = getattr(exc, "lineno", None) or 1
-        col = getattr(exc, "colno", None) or 1
-        message = getattr(exc, "msg", None) or str(exc).split(" (at ")[0]
-        raise InputError(p, f"malformed TOML: {message}", line, col) from None
+        raise toml_error(exc, text, p) from None
     ps = _Parser(p, text)
     for key in data:
         if key not in _KNOWN:

@@ -87,6 +87,7 @@ class World:
         self.tick = 0
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
+        self.space.collision_slop = 0.002  # metres; pymunk's default (0.1) suits pixels
         self._build_static()
         self.start = start if isinstance(start, Start) else arena.start(start)
         self._build_robot(self.start)
@@ -227,8 +228,10 @@ class World:
         x, y, a = self.body.position.x, self.body.position.y, self.body.angle
         lx, ly, la = self._last
         self._last = (x, y, a)
-        ds = (x - lx) * math.cos(la) + (y - ly) * math.sin(la)
         dth = a - la
+        # wheel encoders: the forward motion over the tick (the body moves along its heading
+        # at the start of the step; sideways slip, e.g. against a wall, goes unmeasured)
+        ds = (x - lx) * math.cos(la) + (y - ly) * math.sin(la)
         n = self.noise
         if n.odom_dist_frac or n.odom_turn_rad_per_m or n.odom_turn_frac:
             ds_m = ds * self._odom_scale
@@ -236,8 +239,7 @@ class World:
         else:
             ds_m, dth_m = ds, dth
         ox, oy, oa = self._odom
-        mid = oa + dth_m / 2
-        self._odom = [ox + ds_m * math.cos(mid), oy + ds_m * math.sin(mid), wrap_angle(oa + dth_m)]
+        self._odom = [ox + ds_m * math.cos(oa), oy + ds_m * math.sin(oa), wrap_angle(oa + dth_m)]
 
     # -- observation -------------------------------------------------------------------
     def sense(self) -> Readings:
@@ -259,9 +261,9 @@ class World:
         if self._noise_sigma is not None:
             k = self.tick % self.NOISE_BLOCK
             if k == 0 or self._noise_block is None:
-                self._noise_block = self.rng.normal(
-                    0.0, 1.0, (self.NOISE_BLOCK, self._n_rays)
-                ) * self._noise_sigma
+                self._noise_block = (
+                    self.rng.normal(0.0, 1.0, (self.NOISE_BLOCK, self._n_rays)) * self._noise_sigma
+                )
             ranges += self._noise_block[k]
             np.clip(ranges, 0.0, self._ray_range, out=ranges)
         return Readings(

@@ -1,0 +1,114 @@
+"""The DD engine: inventory rules, reads, influence, one step end to end."""
+
+import numpy as np
+import pytest
+
+from ddp.runtime.behavior import BehaviorDefinitionError, HighLevelBehavior, LowLevelBehavior
+from ddp.runtime.engine import Engine
+from ddp.runtime.office_behaviors import INVENTORY, office_behaviors
+
+
+class Go(LowLevelBehavior):
+    def on_force(self, p, a):
+        return p["go"]
+
+    def target(self, p, a):
+        return (0.0, 0.5)
+
+
+class Turn(LowLevelBehavior):
+    reads = ("Mood",)
+
+    def on_force(self, p, a):
+        return 4.0 * a["Mood"]
+
+    def target(self, p, a):
+        return (1.0, 0.0)
+
+
+class Mood(HighLevelBehavior):
+    def on_force(self, p, a):
+        return p["mood"]
+
+
+class Nosy(HighLevelBehavior):
+    reads = ("Go",)  # an HLB modulated by an LLB: not allowed
+
+
+class Sneaky(LowLevelBehavior):
+    def on_force(self, p, a):
+        return a["Go"]  # reads without declaring
+
+
+def test_hlb_may_not_be_modulated_by_a_lower_level():
+    with pytest.raises(BehaviorDefinitionError, match="may not modulate"):
+        Engine([Go(), Nosy()])
+
+
+def test_same_and_higher_level_reads_are_allowed():
+    Engine([Go(), Turn(), Mood()])  # LLB reads HLB: fine
+
+
+def test_unknown_read_and_duplicate_names_are_rejected():
+    class Lost(LowLevelBehavior):
+        reads = ("Nowhere",)
+
+    with pytest.raises(BehaviorDefinitionError, match="unknown behavior"):
+        Engine([Lost()])
+    with pytest.raises(BehaviorDefinitionError, match="duplicate"):
+        Engine([Go(), Go()])
+
+
+def test_undeclared_read_is_caught_on_the_first_tick():
+    engine = Engine([Go(), Sneaky()])
+    with pytest.raises(BehaviorDefinitionError, match="without listing it"):
+        engine.step({"go": 1.0, "mood": 0.0})
+
+
+def test_engine_runs_hlbs_slower_and_mixes_llbs():
+    engine = Engine([Go(), Turn(), Mood()])
+    for _ in range(40):
+        cmd = engine.step({"go": 5.0, "mood": 0.0})
+    assert engine.activation("Go") > 0.95 and engine.activation("Turn") < 0.05
+    assert cmd.v_m_s == pytest.approx(0.5, rel=0.02) and abs(cmd.omega_rad_s) < 0.05
+    for _ in range(200):
+        cmd = engine.step({"go": 5.0, "mood": 5.0})
+    assert engine.activation("Mood") > 0.9 and engine.activation("Turn") > 0.9
+    # both LLBs active: the references are blended half-half
+    assert cmd.v_m_s == pytest.approx(0.25, abs=0.03)
+
+
+def test_set_influence_drives_activation_and_none_removes_it():
+    engine = Engine([Go(), Turn(), Mood()])
+    col = np.zeros(3)
+    col[engine.index("Mood")] = 10.0
+    engine.set_influence(col)
+    for _ in range(40):
+        engine.step({"go": 0.0, "mood": 0.0})
+    assert engine.activation("Mood") > 0.95
+    engine.set_influence(None)
+    assert engine.influence is None
+    with pytest.raises(ValueError, match="shape"):
+        engine.set_influence(np.zeros(5))
+
+
+def test_office_inventory_is_table_1():
+    names = [b.name for b in office_behaviors()]
+    assert names == [c.__name__ for c in INVENTORY]
+    hlbs = {b.name for b in office_behaviors() if not b.is_llb}
+    assert hlbs == {"CloseToDoor", "InCorridor", "TimeOut"}
+    Engine(office_behaviors())  # the level rules hold
+
+
+def test_wander_forces_are_eqs_6_and_7():
+    w = next(b for b in office_behaviors() if b.name == "Wander")
+    a = {"CloseToDoor": 0.2, "FollowRightWall": 0.1, "FollowLeftWall": 0.5, "AvoidColl": 0.3}
+    assert w.on_force(None, a) == pytest.approx(w.k1 * 0.8 * 0.9 * 0.5 * 0.7)
+    assert w.off_force(None, a) == pytest.approx(w.k2 * 0.3 + w.k3 * 0.2 + w.k4 * 0.1 + w.k5 * 0.5)
+
+
+def test_behavior_parameters_can_be_overridden():
+    bs = office_behaviors(Wander={"k1": 7.0})
+    assert next(b for b in bs if b.name == "Wander").k1 == 7.0
+    with pytest.raises(BehaviorDefinitionError, match="unknown parameter"):
+        office_behaviors(Wander={"nope": 1})
