@@ -127,6 +127,7 @@ class OfficePerception:
         self._rep_cos = self.cos * front * (q.repulse_gain / q.repulse_m)
         self._rep_sin = self.sin * front * (q.repulse_gain / q.repulse_m)
         self._normals = np.zeros(0)
+        self._scan: tuple | None = None
         p = self.p = OfficePercepts()
         p.ir_range = self.spec.ir_range_m
         self.tick = 0
@@ -164,30 +165,16 @@ class OfficePerception:
         p.bump_front = b[0] or b[1]
         p.bump_back = b[2] or b[3]
 
-        rng_m = r.laser_m
-        px = rng_m * self.cos  # laser frame
-        py = rng_m * self.sin
-        # obstacles in the swept path ahead
-        fs = self.front
-        in_path = np.abs(py[fs]) < q.danger_half_width_m
-        front = float(np.where(in_path, px[fs], np.inf).min())
+        if r.laser_fresh or self._scan is None:
+            self._scan = self._laser_features(r.laser_m)
+        front, avoid_dir, corr, openings = self._scan
         p.front_m = front
         danger = front < q.danger_ahead_m or p.bump_front
         p.danger = danger
         p.danger_recent = self._danger.update(danger)
-        # repulsion: beams closer than repulse_m push the direction away
-        w = np.maximum(q.repulse_m - rng_m, 0.0)
-        p.avoid_dir = max(
-            -1.2, min(1.2, math.atan2(-float(w @ self._rep_sin), 1.0 - float(w @ self._rep_cos)))
-        )
-        # corridor: narrow free space across, open ahead
-        lat_l = float(py[self.left_side].min())
-        lat_r = -float(py[self.right_side].max())
-        ahead = float(rng_m[self.ahead].min())
-        corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
+        p.avoid_dir = avoid_dir
         p.corridor = self._corridor.update(1.0 if corr else 0.0)
-
-        self._update_door(r, rng_m, px + self.spec.laser_x_m, py)
+        self._update_door(r, openings if r.laser_fresh else [])
         k = self.tick % 400
         if k == 0 or not len(self._normals):
             self._normals = self.rng.standard_normal(400)
@@ -198,6 +185,25 @@ class OfficePerception:
         moving = abs(r.speed_m_s) > q.stuck_speed_m_s or abs(r.turn_rad_s) > 0.05
         p.stuck = 1.0 if self._stuck.update(not moving) else 0.0
         return p
+
+    def _laser_features(self, rng_m: np.ndarray) -> tuple[float, float, bool, list[tuple]]:
+        """Free distance in the swept path, avoidance direction, corridor test, openings."""
+        q = self.params
+        px = rng_m * self.cos  # laser frame
+        py = rng_m * self.sin
+        fs = self.front
+        in_path = np.abs(py[fs]) < q.danger_half_width_m
+        front = float(np.where(in_path, px[fs], np.inf).min())
+        # repulsion: beams closer than repulse_m push the direction away
+        w = np.maximum(q.repulse_m - rng_m, 0.0)
+        avoid = math.atan2(-float(w @ self._rep_sin), 1.0 - float(w @ self._rep_cos))
+        # corridor: narrow free space across, open ahead
+        lat_l = float(py[self.left_side].min())
+        lat_r = -float(py[self.right_side].max())
+        ahead = float(rng_m[self.ahead].min())
+        corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
+        openings = self._detect(rng_m, px + self.spec.laser_x_m, py)
+        return front, max(-1.2, min(1.2, avoid)), corr, openings
 
     # -- doors -------------------------------------------------------------------------
     def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
@@ -229,13 +235,13 @@ class OfficePerception:
             found.append((ax, ay, cx, cy, width))
         return found
 
-    def _update_door(self, r: Readings, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> None:
+    def _update_door(self, r: Readings, openings: list[tuple]) -> None:
         p, q = self.p, self.params
         ox, oy, oa = r.odometry
         c, s = math.cos(oa), math.sin(oa)
         refractory = round(q.door_refractory_s / self.dt_s)
         self.passed_doors = [d for d in self.passed_doors if self.tick - d[2] < refractory]
-        for ax, ay, cx, cy, width in self._detect(rng_m, bx, by):
+        for ax, ay, cx, cy, width in openings:
             mx, my = (ax + cx) / 2, (ay + cy) / 2
             wx, wy = ox + c * mx - s * my, oy + s * mx + c * my
             if any(math.hypot(wx - x, wy - y) < 1.0 for x, y, _ in self.passed_doors):

@@ -48,6 +48,7 @@ class Readings(NamedTuple):
     odometry: Pose
     speed_m_s: float
     turn_rad_s: float
+    laser_fresh: bool = True  # a new laser scan this tick
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,9 @@ def wrap_angle(a: float) -> float:
 class World:
     """A robot in an arena. Deterministic for a given seed."""
 
-    VISIBLE_EVERY = 4  # ticks between updates of the set of edges rays can hit
+    VISIBLE_EVERY = 4  # laser scans between updates of the set of edges rays can hit
     NOISE_BLOCK = 200  # range noise is drawn for this many ticks at once
+    ROBOT_CATEGORY = 0b1  # pymunk collision category of the robot (sensors ignore it)
 
     def __init__(
         self,
@@ -103,32 +105,33 @@ class World:
         self._bumpers = (False, False, False, False)
         self._contact = False
         self._laser_angles = self.spec.laser_angles()
-        self._ir_mx, self._ir_my, self._ir_ang = self.spec.ir_mounts()
-        n_rays = len(self._laser_angles) + 4
-        self._ray_range = np.concatenate(
-            [
-                np.full(len(self._laser_angles), self.spec.laser_range_m),
-                np.full(4, self.spec.ir_range_m),
-            ]
+        nl = len(self._laser_angles)
+        self._ray_range = np.full(nl, self.spec.laser_range_m)
+        self._mounts = np.vstack([np.full(nl, self.spec.laser_x_m), np.zeros(nl)])  # body frame
+        self._dirs = np.vstack([np.cos(self._laser_angles), np.sin(self._laser_angles)])
+        self._n_rays = nl
+        self._mount_reach = self.spec.laser_x_m
+        mx, my, ma = self.spec.ir_mounts()
+        self._ir = [
+            (
+                float(x),
+                float(y),
+                math.cos(t) * self.spec.ir_range_m,
+                math.sin(t) * self.spec.ir_range_m,
+            )
+            for x, y, t in zip(mx, my, ma, strict=True)
+        ]
+        self._ir_filter = pymunk.ShapeFilter(
+            mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.ROBOT_CATEGORY
         )
-        self._mount_x = np.concatenate(
-            [np.full(len(self._laser_angles), self.spec.laser_x_m), self._ir_mx]
-        )
-        self._mount_y = np.concatenate([np.zeros(len(self._laser_angles)), self._ir_my])
-        self._mount_a = np.concatenate([self._laser_angles, self._ir_ang])
-        self._n_rays = n_rays
-        self._mount_reach = float(np.hypot(self._mount_x, self._mount_y).max())
-        self._mounts = np.vstack([self._mount_x, self._mount_y])  # 2 x N, body frame
-        self._dirs = np.vstack([np.cos(self._mount_a), np.sin(self._mount_a)])
         self._visible = None
-        n = self.noise
-        self._noise_sigma = (
-            np.concatenate([np.full(len(self._laser_angles), n.laser_m), np.full(4, n.ir_m)])
-            if (n.laser_m or n.ir_m)
-            else None
-        )
-        self._noise_block: np.ndarray | None = None
         self._visible_tick = 0
+        self._laser = np.full(nl, self.spec.laser_range_m)
+        self._laser_tick = -1
+        self._laser_every = max(1, round(1.0 / (self.spec.laser_hz * dt_s)))
+        n = self.noise
+        self._noise_block: np.ndarray | None = None
+        self._ir_noise: np.ndarray | None = None
 
     # -- construction ------------------------------------------------------------------
     def _build_static(self) -> None:
@@ -169,6 +172,7 @@ class World:
         self.body.position = (start.x, start.y)
         self.body.angle = start.heading_rad
         self.shape = pymunk.Poly(self.body, verts)
+        self.shape.filter = pymunk.ShapeFilter(categories=self.ROBOT_CATEGORY)
         self.shape.friction = 0.3
         self.shape.elasticity = 0.0
         self.space.add(self.body, self.shape)
@@ -243,37 +247,57 @@ class World:
 
     # -- observation -------------------------------------------------------------------
     def sense(self) -> Readings:
-        """Laser (beams from right to left), IR side ranges, bumpers and odometry."""
+        """Laser (beams from right to left; a new scan at ``laser_hz``), IR side ranges
+        (every tick), bumpers and odometry."""
         body = self.body
         x, y, a = body.position.x, body.position.y, body.angle
         c, s = math.cos(a), math.sin(a)
-        rot = np.array([[c, -s], [s, c]])
-        origins = rot @ self._mounts
-        origins[0] += x
-        origins[1] += y
-        if self._visible is None or self.tick - self._visible_tick >= self.VISIBLE_EVERY:
-            self._visible = self.caster.visible(
-                x, y, self.spec.laser_range_m, margin_m=self._mount_reach + 0.15
+        n = self.noise
+        k = self.tick % self.NOISE_BLOCK
+        if k == 0 or self._noise_block is None:
+            self._noise_block = self.rng.normal(0.0, 1.0, (self.NOISE_BLOCK, self._n_rays + 4))
+        fresh = self.tick - self._laser_tick >= self._laser_every or self._laser_tick < 0
+        if fresh:
+            self._scan(x, y, c, s)
+            if n.laser_m:
+                self._laser += n.laser_m * self._noise_block[k, :-4]
+                np.clip(self._laser, 0.0, self.spec.laser_range_m, out=self._laser)
+            self._laser_tick = self.tick
+        ir = []
+        query = self.space.segment_query_first
+        reach = self.spec.ir_range_m
+        noise_ir = self._noise_block[k, -4:].tolist() if n.ir_m else (0.0, 0.0, 0.0, 0.0)
+        for (mx, my, dx, dy), e in zip(self._ir, noise_ir, strict=True):
+            ox, oy = x + c * mx - s * my, y + s * mx + c * my
+            hit = query(
+                (ox, oy), (ox + c * dx - s * dy, oy + s * dx + c * dy), 0.0, self._ir_filter
             )
-            self._visible_tick = self.tick
-        ranges = self.caster.cast(origins, rot @ self._dirs, self._ray_range, self._visible)
-        nl = len(self._laser_angles)
-        if self._noise_sigma is not None:
-            k = self.tick % self.NOISE_BLOCK
-            if k == 0 or self._noise_block is None:
-                self._noise_block = (
-                    self.rng.normal(0.0, 1.0, (self.NOISE_BLOCK, self._n_rays)) * self._noise_sigma
-                )
-            ranges += self._noise_block[k]
-            np.clip(ranges, 0.0, self._ray_range, out=ranges)
+            r = reach if hit is None else hit.alpha * reach
+            ir.append(min(max(r + n.ir_m * e, 0.0), reach))
         return Readings(
-            ranges[:nl],
-            ranges[nl:],
+            self._laser,
+            np.array(ir),
             self._bumpers,
             Pose(*self._odom),
             self._v,
             self._w,
+            fresh,
         )
+
+    def _scan(self, x: float, y: float, c: float, s: float) -> None:
+        rot = np.array([[c, -s], [s, c]])
+        origins = rot @ self._mounts
+        origins[0] += x
+        origins[1] += y
+        if (
+            self._visible is None
+            or self.tick - self._visible_tick >= self.VISIBLE_EVERY * self._laser_every
+        ):
+            self._visible = self.caster.visible(
+                x, y, self.spec.laser_range_m, margin_m=self._mount_reach + 0.15
+            )
+            self._visible_tick = self.tick
+        self._laser = self.caster.cast(origins, rot @ self._dirs, self._ray_range, self._visible)
 
     def truth(self) -> Truth:
         p = self.body.position

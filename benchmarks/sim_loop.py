@@ -1,0 +1,102 @@
+"""Closed-loop speed: simulated seconds per wall second, and the cost of each phase per tick.
+
+    python benchmarks/sim_loop.py [--seconds 60] [--seed 0] [--no-recognition]
+
+Runs examples/example1 once (physics, laser/IR, DD engine, recorder, online recognition)
+with a wall clock around every phase, then measures the laser both ways (vectorized vs
+one pymunk segment query per beam). Target: >= 200x real time (<= 125 us per tick).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ddp.scenario import build, load_scenario
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "example1"
+
+
+def laser_both_ways(world, n: int = 400) -> tuple[float, float]:
+    import pymunk
+
+    x, y, a = world.pose_world()
+    caster = world.caster
+    vis = caster.visible(x, y, world.spec.laser_range_m, margin_m=0.6)
+    c, s = math.cos(a), math.sin(a)
+    rot = np.array([[c, -s], [s, c]])
+    origins = rot @ world._mounts + np.array([[x], [y]])
+    dirs = rot @ world._dirs
+    t0 = time.perf_counter()
+    for _ in range(n):
+        caster.cast(origins, dirs, world._ray_range, vis)
+    vec = (time.perf_counter() - t0) / n
+    space, filt = world.space, pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ 1)
+    world.shape.filter = pymunk.ShapeFilter(categories=1)
+    ends = (origins + dirs * world._ray_range).T.tolist()
+    starts = origins.T.tolist()
+    t0 = time.perf_counter()
+    for _ in range(n // 4):
+        for a_, b_ in zip(starts, ends, strict=True):
+            space.segment_query_first(a_, b_, 0.0, filt)
+    per_beam = (time.perf_counter() - t0) / (n // 4)
+    return vec, per_beam
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--no-recognition", action="store_true")
+    args = ap.parse_args()
+    scenario = load_scenario(EXAMPLE)
+    with tempfile.TemporaryDirectory() as tmp:
+        parts = build(
+            scenario,
+            args.seed,
+            Path(tmp),
+            recognize=not args.no_recognition,
+            clock=time.perf_counter,
+        )
+        t0 = time.perf_counter()
+        result = parts.loop.run(args.seconds)
+        wall = time.perf_counter() - t0
+        ticks = result.ticks
+        print(
+            f"closed loop, examples/example1, seed {args.seed}: {result.time_s:.1f} s simulated "
+            f"in {wall:.2f} s wall = {result.time_s / wall:.0f}x real time "
+            f"({wall / ticks * 1e6:.0f} us per tick, target <= 125)"
+        )
+        names = {
+            "laser": "sensing (laser + IR + bumpers)",
+            "engine": "DD engine (percepts, forces, dynamics, mixer)",
+            "physics": "physics (pymunk step, truth)",
+            "recording": "recording (buffers, Arrow flushes)",
+            "hooks": "hooks (online recognition)" if not args.no_recognition else "hooks",
+        }
+        accounted = 0.0
+        for phase, label in names.items():
+            us = result.timings_s[phase] / ticks * 1e6
+            accounted += us
+            print(f"  {label:<42} {us:7.1f} us/tick")
+        print(
+            f"  {'loop overhead and close (parquet)':<42} {wall / ticks * 1e6 - accounted:7.1f} us/tick"
+        )
+        vec, per_beam = laser_both_ways(parts.world)
+        n = parts.world._n_rays
+        print(
+            f"ray casting {n} rays: vectorized {vec * 1e6:.1f} us, "
+            f"pymunk segment_query_first per ray {per_beam * 1e6:.1f} us "
+            f"({per_beam / vec:.1f}x slower)"
+        )
+
+
+if __name__ == "__main__":
+    main()
