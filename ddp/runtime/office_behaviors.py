@@ -192,7 +192,7 @@ class Wander(LowLevelBehavior):
     """Active when no other LLB is: eqs. 6-9 of the paper."""
 
     reads = ("CloseToDoor", "FollowRightWall", "FollowLeftWall", "AvoidColl")
-    k1 = 2.0
+    k1 = 4.0
     k2 = 4.0
     k3 = 3.0
     k4 = 4.0

@@ -1,0 +1,1 @@
+"""Testing support: the ``ddp`` pytest plugin (fixtures for closed-loop scenario runs)."""
