@@ -218,6 +218,7 @@ def build(
     on_event: Callable[[dict], None] | None = None,
 ) -> Parts:
     """Assemble world, engine, recorder, recognizer and extra hooks for one run."""
+    from ddp.runtime.behavior import BehaviorDefinitionError
     from ddp.runtime.engine import Engine
     from ddp.runtime.loop import ClosedLoop, EventLog
     from ddp.runtime.recorder import Recorder
@@ -230,12 +231,15 @@ def build(
         noise = replace(Noise(), **scenario.noise)
     world = World(arena, seed=seed, noise=noise, start=start or scenario.start)
     factory = _import(scenario, f"{scenario.behaviors_module}:{scenario.behaviors_factory}")
-    behaviors = factory(**scenario.behavior_params)
     perception = None
     if scenario.perception:
         perception_cls = _import(scenario, scenario.perception)
         perception = perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
-    engine = Engine(behaviors, perception, dt_s=world.dt_s)
+    try:
+        engine = Engine(factory(**scenario.behavior_params), perception, dt_s=world.dt_s)
+    except BehaviorDefinitionError as exc:
+        line, col = scenario.key_location("behaviors")
+        raise InputError(scenario.path, f"behaviors: {exc}", line, col) from None
     run_dir.mkdir(parents=True, exist_ok=True)
     recorder = (
         Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms]) if record else None
