@@ -80,3 +80,20 @@ def _pddl(node) -> str:
     if node.is_not():
         return f"(not {_pddl(node.arg(0))})"
     return str(node)
+
+
+def problem_vocabulary(problem: up_model.Problem) -> list[Atom]:
+    """Every atom the problem can talk about: all groundings of the dynamic fluents, the
+    true ones of the static fluents (a belief base declared with these never grounds again).
+    """
+    import itertools
+
+    dynamic = dynamic_fluents(problem)
+    atoms = set(initial_atoms(problem))
+    for fluent in problem.fluents:
+        if fluent.name not in dynamic or not fluent.type.is_bool_type():
+            continue
+        domains = [[str(o) for o in problem.objects(p.type)] for p in fluent.signature]
+        for args in itertools.product(*domains):
+            atoms.add(Atom.from_pddl("(" + " ".join([fluent.name, *args]) + ")"))
+    return sorted(atoms)

@@ -1,0 +1,207 @@
+"""Plain data of the belief base: where a fact came from, the events, the history."""
+
+from __future__ import annotations
+
+import bisect
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from ddp.beliefbase.atoms import Atom
+
+# event names written to facts.jsonl
+RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED = (
+    "recognized",
+    "accepted",
+    "rejected",
+    "retracted",
+    "asserted",
+)
+EVENTS = (RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED)
+
+
+@dataclass(frozen=True)
+class Source:
+    """Where a belief came from: ``kind`` plus kind-specific details.
+
+    Kinds: ``chronicle`` (name, witness points, gestalts), ``localization`` (door,
+    distance, pose), ``external`` (who asserted it), ``domain`` (the problem's static
+    facts), ``rule`` (derived; the premises).
+    """
+
+    kind: str
+    detail: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": self.kind, **dict(self.detail)}
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any] | str | None) -> Source:
+        if data is None:
+            return cls("external")
+        if isinstance(data, str):
+            return cls(data)
+        rest = {k: v for k, v in data.items() if k != "kind"}
+        return cls(str(data.get("kind", "external")), rest)
+
+    @classmethod
+    def chronicle(
+        cls,
+        name: str,
+        points: Mapping[str, float] | None = None,
+        gestalts: list[str] | None = None,
+        **extra: Any,
+    ) -> Source:
+        """A recognized chronicle; ``points`` maps point names to times (s)."""
+        detail: dict[str, Any] = {"chronicle": name, "points": dict(points or {})}
+        if gestalts:
+            detail["gestalts"] = list(gestalts)
+        detail.update(extra)
+        return cls("chronicle", detail)
+
+    @classmethod
+    def from_occurrence(cls, occurrence: Any, gestalts: list[str] | None = None) -> Source:
+        """The source of a recognizer ``Occurrence`` (points in ticks and in seconds)."""
+        dt_s = occurrence.time / occurrence.tick if occurrence.tick else None
+        points = dict(occurrence.points)
+        times = {k: round(v * dt_s, 6) for k, v in points.items()} if dt_s else {}
+        return cls.chronicle(
+            occurrence.chronicle,
+            times or points,
+            gestalts,
+            point_ticks=points,
+            tick=occurrence.tick,
+            fact_time=occurrence.fact_time,
+        )
+
+    @classmethod
+    def localization(cls, door: str, distance_m: float, pose: tuple[float, ...]) -> Source:
+        return cls(
+            "localization",
+            {"door": door, "distance_m": round(distance_m, 4), "pose": [round(v, 4) for v in pose]},
+        )
+
+    @classmethod
+    def external(cls, who: str = "user") -> Source:
+        return cls("external", {"by": who})
+
+    @classmethod
+    def rule(cls, premises: list[Atom]) -> Source:
+        return cls("rule", {"premises": [str(p) for p in premises]})
+
+    def describe(self) -> str:
+        """One line for ``why``."""
+        d = self.detail
+        if self.kind == "chronicle":
+            points = ", ".join(f"{k}={v:g}" for k, v in d.get("points", {}).items())
+            text = f"chronicle {d.get('chronicle', '?')}"
+            text += f" with witness points {points}" if points else ""
+            if d.get("gestalts"):
+                text += "; gestalts: " + "; ".join(d["gestalts"])
+            return text
+        if self.kind == "localization":
+            return f"localization: {d.get('distance_m', '?')} m from door {d.get('door', '?')}"
+        if self.kind == "rule":
+            return "derived by a rule from " + ", ".join(d.get("premises", []))
+        if self.kind == "external":
+            return f"external input (by {d.get('by', 'unknown')})"
+        if self.kind == "domain":
+            return "the planning problem's initial state"
+        return self.kind + (f" {dict(d)}" if d else "")
+
+
+@dataclass(frozen=True)
+class Event:
+    """One change of the belief base, a line of ``facts.jsonl``."""
+
+    time: float
+    event: str
+    fact: str
+    source: Source | None = None
+    reason: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "time": round(self.time, 6),
+            "event": self.event,
+            "fact": self.fact,
+            "source": self.source.to_json() if self.source else None,
+            "reason": self.reason,
+        }
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> Event:
+        return cls(
+            float(data["time"]),
+            str(data["event"]),
+            str(data["fact"]),
+            Source.from_json(data.get("source")) if data.get("source") is not None else None,
+            data.get("reason"),
+        )
+
+
+@dataclass
+class Belief:
+    """One period during which an atom was believed: ``[since, until)``."""
+
+    atom: Atom
+    since: float
+    source: Source
+    until: float | None = None
+    end_reason: str | None = None
+    valid_from: float | None = None  # when the fact started to hold, if the source says
+
+    def covers(self, time_s: float) -> bool:
+        return self.since <= time_s and (self.until is None or time_s < self.until)
+
+
+class History:
+    """Every belief period and every event, for questions about past times."""
+
+    def __init__(self) -> None:
+        self.events: list[Event] = []
+        self._periods: dict[Atom, list[Belief]] = {}
+        self._times: list[float] = []  # event times, non-decreasing
+
+    def record(self, event: Event) -> None:
+        self.events.append(event)
+        self._times.append(event.time)
+
+    def open(self, belief: Belief) -> None:
+        self._periods.setdefault(belief.atom, []).append(belief)
+
+    def close(self, atom: Atom, time_s: float, reason: str | None) -> Belief | None:
+        periods = self._periods.get(atom)
+        if periods and periods[-1].until is None:
+            periods[-1].until = time_s
+            periods[-1].end_reason = reason
+            return periods[-1]
+        return None
+
+    def current(self, atom: Atom) -> Belief | None:
+        periods = self._periods.get(atom)
+        return periods[-1] if periods and periods[-1].until is None else None
+
+    def periods(self, atom: Atom) -> list[Belief]:
+        return list(self._periods.get(atom, ()))
+
+    def believed_at(self, time_s: float) -> list[Atom]:
+        """Atoms believed at ``time_s`` (a belief retracted at t no longer holds at t)."""
+        return sorted(a for a, ps in self._periods.items() if any(p.covers(time_s) for p in ps))
+
+    def belief_at(self, atom: Atom, time_s: float) -> Belief | None:
+        for period in self._periods.get(atom, ()):
+            if period.covers(time_s):
+                return period
+        return None
+
+    def events_until(self, time_s: float) -> list[Event]:
+        return self.events[: bisect.bisect_right(self._times, time_s)]
+
+    def events_of(self, atom: Atom) -> list[Event]:
+        text = str(atom)
+        return [e for e in self.events if e.fact == text]
+
+    @property
+    def atoms(self) -> list[Atom]:
+        return sorted(self._periods)

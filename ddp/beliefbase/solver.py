@@ -1,0 +1,178 @@
+"""The clingo side of the belief base: rules grounded once, beliefs as externals.
+
+Every atom of the vocabulary is a fact ``atom(F)`` with two externals, ``believed(F)``
+and ``candidate(F)``. A change assigns externals and solves once (multi-shot: nothing is
+re-grounded). Only a change that mentions an atom outside the vocabulary grounds again,
+with the vocabulary grown by that atom; declaring the domain's atoms up front
+(``declare``) avoids even that.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import clingo
+
+from ddp.beliefbase.atoms import Atom, pddl_to_camel
+from ddp.errors import InputError
+
+GENERIC_RULES = "beliefs.lp"
+_CLINGO_POS = re.compile(
+    r"^(?P<path>.*?):(?P<line>\d+):(?P<col>\d+)(?:-[\d:]+)?: (?P<msg>.*)$", re.S
+)
+
+
+def generic_rules_path() -> Path:
+    """The domain-independent policy file shipped with the package."""
+    return Path(str(resources.files("ddp.beliefbase") / "rules" / GENERIC_RULES))
+
+
+def to_symbol(atom: Atom) -> clingo.Symbol:
+    if not atom.args:
+        return clingo.Function(atom.asp_name)
+    return clingo.Function(atom.asp_name, [clingo.String(a) for a in atom.args])
+
+
+def to_atom(symbol: clingo.Symbol) -> Atom:
+    args = []
+    for arg in symbol.arguments:
+        args.append(arg.string if arg.type == clingo.SymbolType.String else str(arg))
+    return Atom(pddl_to_camel(symbol.name), tuple(args))
+
+
+def _premises(symbol: clingo.Symbol) -> tuple[Atom, ...]:
+    if symbol.type == clingo.SymbolType.Function and symbol.name == "":
+        return tuple(to_atom(s) for s in symbol.arguments)
+    return (to_atom(symbol),)
+
+
+@dataclass
+class Decision:
+    """What one solve concluded."""
+
+    accepted: bool = False
+    reasons: list[tuple[Atom | None, str]] = field(default_factory=list)  # why rejected
+    displaced: list[Atom] = field(default_factory=list)
+    inferred: dict[Atom, tuple[Atom, ...]] = field(default_factory=dict)
+    satisfiable: bool = True
+
+
+class RuleSolver:
+    """Rules files grounded over a vocabulary; ``decide`` is one solve."""
+
+    def __init__(self, rules: Iterable[str | Path] = ()) -> None:
+        self.rule_paths = [generic_rules_path(), *(Path(p) for p in rules)]
+        for path in self.rule_paths:
+            if not path.is_file():
+                raise InputError(path, "rules file not found")
+        self._vocabulary: dict[Atom, clingo.Symbol] = {}
+        self._atoms_of: dict[clingo.Symbol, Atom] = {}
+        self._believed: set[Atom] = set()
+        self._control: clingo.Control | None = None
+        self._candidate: clingo.Symbol | None = None  # candidate(F) left true after a solve
+        self.groundings = 0
+        self._ground()
+
+    # -- vocabulary -------------------------------------------------------------------
+    def knows(self, atom: Atom) -> bool:
+        return atom in self._vocabulary
+
+    def declare(self, atoms: Iterable[Atom]) -> None:
+        """Add atoms to the vocabulary (grounds again once if any is new)."""
+        new = [a for a in atoms if a not in self._vocabulary]
+        if new:
+            for atom in new:
+                symbol = to_symbol(atom)
+                self._vocabulary[atom] = symbol
+                self._atoms_of[symbol] = atom
+            self._ground()
+
+    def _ground(self) -> None:
+        messages: list[str] = []
+
+        def logger(_code: clingo.MessageCode, message: str) -> None:
+            messages.append(message)
+
+        control = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
+        try:
+            for path in self.rule_paths:
+                control.load(str(path))
+            facts = "".join(f"atom({s}).\n" for s in self._vocabulary.values())
+            control.add("vocabulary", [], facts)
+            control.ground([("base", []), ("vocabulary", [])])
+        except RuntimeError as exc:
+            raise self._rules_error(messages, exc) from None
+        for atom in self._believed:
+            control.assign_external(clingo.Function("believed", [self._vocabulary[atom]]), True)
+        self._control = control
+        self._candidate = None
+        self.groundings += 1
+
+    def _rules_error(self, messages: list[str], exc: Exception) -> InputError:
+        for message in messages:
+            match = _CLINGO_POS.match(message.strip())
+            if match:
+                first = match.group("msg").strip().splitlines()[0]
+                return InputError(
+                    match.group("path"), first, int(match.group("line")), int(match.group("col"))
+                )
+        return InputError(self.rule_paths[-1], f"rules cannot be grounded: {exc}")
+
+    # -- externals and solving ---------------------------------------------------------
+    def set_believed(self, atom: Atom, value: bool) -> None:
+        if value:
+            self._believed.add(atom)
+        else:
+            self._believed.discard(atom)
+        assert self._control is not None
+        symbol = clingo.Function("believed", [self._vocabulary[atom]])
+        self._control.assign_external(symbol, value)
+
+    def decide(self, candidate: Atom | None = None) -> Decision:
+        """Solve with ``candidate`` as the new evidence (or none: just recompute)."""
+        assert self._control is not None
+        control = self._control
+        # The previous candidate is switched off only now, together with the new one and
+        # the belief updates made since: one program update per change instead of two.
+        if self._candidate is not None and self._candidate != candidate:
+            control.assign_external(clingo.Function("candidate", [self._candidate]), False)
+            self._candidate = None
+        if candidate is not None and self._candidate is None:
+            self._candidate = self._vocabulary[candidate]
+            control.assign_external(clingo.Function("candidate", [self._candidate]), True)
+        decision = Decision()
+        shown: list[clingo.Symbol] = []
+
+        def on_model(model: clingo.Model) -> None:
+            shown.extend(model.symbols(shown=True))
+
+        result = control.solve(on_model=on_model)
+        if not result.satisfiable:
+            decision.satisfiable = False
+            decision.reasons.append((None, "it violates an integrity constraint"))
+            return decision
+        atom_of = self._atom_of
+        for symbol in shown:
+            name, args = symbol.name, symbol.arguments
+            if name == "accepted":
+                decision.accepted = True
+            elif name == "rejected":
+                reason = args[2]
+                text = reason.string if reason.type == clingo.SymbolType.String else str(reason)
+                decision.reasons.append((atom_of(args[1]), text))
+            elif name == "displaced":
+                decision.displaced.append(atom_of(args[0]))
+            elif name == "infer":
+                decision.inferred[atom_of(args[0])] = _premises(args[1])
+        return decision
+
+    def _atom_of(self, symbol: clingo.Symbol) -> Atom:
+        atom = self._atoms_of.get(symbol)
+        if atom is None:
+            atom = to_atom(symbol)
+            self._atoms_of[symbol] = atom
+        return atom
