@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ddp.recognizer.compiler import Program, compile_chronicles
+from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
 from ddp.recognizer.language import ChronicleSet
 from ddp.recognizer.matching import ChannelFacts, check_signals, qualitative_facts, solve, to_occurrences
 from ddp.recognizer.occurrence import FactInterval, Occurrence
@@ -41,6 +41,48 @@ class _Edge:
     src: _Run
     t2: int
     target: _Run
+
+
+@dataclass(frozen=True)
+class _Part:
+    """One chronicle's own program and what decides whether an event concerns it."""
+
+    name: str
+    program: Program
+    channels: frozenset[int]  # indices of the recognizer's channels it uses
+    channel_names: dict[int, str]  # channel index -> name in its program
+    last_channels: frozenset[int]  # channels of the recognition point's conditions
+    last_conditions: tuple[tuple[int, str], ...]  # (channel, kind) of those conditions
+    separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
+    delay: int
+    uses_facts: bool
+
+    @classmethod
+    def of(cls, cc, index: dict, dt_s: float) -> _Part:
+        c = cc.chronicle
+        program = compile_chronicles(ChronicleSet((c,)), dt_s)
+        names = {index[(ch.signal, ch.params)]: ch.name for ch in program.channels}
+        by_signal = {ch.signal: index[(ch.signal, ch.params)] for ch in program.channels}
+        unary, _ = reduce_gestalts(c)
+        last = frozenset(by_signal[s] for s, _ in unary[-1])
+        conditions = tuple((by_signal[s], kind) for s, kind in unary[-1] if kind in ("h", "l", "rh", "fl"))
+        separator = None
+        for g in c.gestalts:
+            if g.start == c.points[-2] and g.end == c.points[-1]:
+                for it in g.items:
+                    if it.kind in ("rise", "fall") and separator is None:
+                        separator = (by_signal[it.signal], it.kind)
+        return cls(
+            c.name,
+            program,
+            frozenset(names),
+            names,
+            last,
+            conditions,
+            separator,
+            cc.max_min_duration,
+            bool(c.holds),
+        )
 
 
 def horizon_ticks(program: Program, default_ticks: int) -> int:
@@ -88,6 +130,8 @@ class OnlineRecognizer:
         self._tol = np.array([ch.params.tol for ch in chans])
         self._min = {H: [ch.params.min_hi for ch in chans], L: [ch.params.min_lo for ch in chans]}
         self._delay = {cc.name: cc.max_min_duration for cc in self.program.chronicles}
+        index = {(ch.signal, ch.params): i for i, ch in enumerate(chans)}
+        self._parts = [_Part.of(cc, index, dt_s) for cc in self.program.chronicles]
         n_points = max((len(cc.points) for cc in self.program.chronicles), default=2)
         bound_sum = max((sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0)
         self._lookahead = bound_sum + 2 * n_points + max(self._delay.values(), default=1) + 4
@@ -111,10 +155,12 @@ class OnlineRecognizer:
         self._next_id = [0] * k
         self._facts: dict[tuple[str, tuple[str, ...]], list[list]] = {}
         self._dirty = False
+        self._affected: dict[int, int] = {}  # channel -> earliest tick its events changed
         self._pending: dict[tuple, tuple[int, Occurrence]] = {}
         self._next_confirm = np.iinfo(np.int64).max
         self._reported: dict[tuple, int] = {}
         self.calls = 0
+        self.calls_by: dict[str, int] = {}
 
     # ------------------------------------------------------------------ belief-base facts
     def assert_fact(self, predicate: str, args: tuple[str, ...], start_tick: int) -> None:
@@ -138,9 +184,8 @@ class OnlineRecognizer:
         x = np.asarray(values, dtype=np.float64)[self._cols]
         lev = np.where(x >= self._hi, H, np.where(x <= self._lo, L, M)).astype(np.int8)
         changed = lev != self._raw
-        event = self._dirty
         if changed.any():
-            event |= self._changes(np.flatnonzero(changed), lev, t)
+            self._changes(np.flatnonzero(changed), lev, t)
         # running max/min since the last valid run ended: the edges' monotonicity
         self._ok_up &= x >= self._runmax - self._tol
         self._ok_dn &= x <= self._runmin + self._tol
@@ -153,11 +198,9 @@ class OnlineRecognizer:
         now_valid = self._valid_at == t
         if now_valid.any():
             self._validate(np.flatnonzero(now_valid), t)
-            event = True
         out: list[Occurrence] = []
-        if event:
-            self._dirty = False
-            out = self._recognize(t, final=False)
+        if self._affected or self._dirty:
+            out = self._on_events(t)
         if self._next_confirm <= t:
             out += self._confirm(t)
         return out
@@ -166,14 +209,17 @@ class OnlineRecognizer:
         """End of the stream: report what the data seen so far makes certain."""
         if self.tick < 0:
             return []
-        out = self._recognize(self.tick, final=True)
+        self._forget(self.tick)
+        out = []
+        for part in self._parts:
+            if self._separator_start(part, self.tick) is not None:
+                out += self._recognize(part, self.tick, final=True)
         self._pending.clear()
         self._next_confirm = np.iinfo(np.int64).max
         return out
 
     # --------------------------------------------------------------- qualitative state
-    def _changes(self, chans: np.ndarray, lev: np.ndarray, t: int) -> bool:
-        closed = False
+    def _changes(self, chans: np.ndarray, lev: np.ndarray, t: int) -> None:
         for c in chans.tolist():
             run = self._open[c]
             if run is not None:  # the valid run ends at t - 1
@@ -182,12 +228,11 @@ class OnlineRecognizer:
                 self._last_valid[c] = run
                 self._runmax[c] = self._runmin[c] = self._prev[c]
                 self._ok_up[c] = self._ok_dn[c] = True
-                closed = True
+                self._affected[c] = min(self._affected.get(c, t), t)
             level = int(lev[c])
             self._raw[c] = level
             self._raw_start[c] = t
             self._valid_at[c] = t + self._min[level][c] - 1 if level != M else -1
-        return closed
 
     def _validate(self, chans: np.ndarray, t: int) -> None:
         for c in chans.tolist():
@@ -202,6 +247,7 @@ class OnlineRecognizer:
                     self._edges[c].append(_Edge("rise" if level == H else "fall", prev, start, run))
             self._open[c] = run
             self._runs[c].append(run)
+            self._affected[c] = min(self._affected.get(c, start), start)
 
     # ------------------------------------------------------------------- recognition
     def _forget(self, t: int) -> None:
@@ -216,9 +262,9 @@ class OnlineRecognizer:
         for key in [k for k, tick in self._reported.items() if tick < old]:
             del self._reported[key]
 
-    def _channel_facts(self, horizon: int) -> dict[str, ChannelFacts]:
+    def _channel_facts(self, horizon: int, part: _Part) -> dict[str, ChannelFacts]:
         out = {}
-        for c, name in enumerate(self._names):
+        for c, name in part.channel_names.items():
             hi, lo, rise, fall = [], [], [], []
             for r in self._runs[c]:
                 (hi if r.level == H else lo).append((r.id, r.start, horizon if r.end is None else r.end))
@@ -234,23 +280,99 @@ class OnlineRecognizer:
             for start, end in spans:
                 yield FactInterval(pred, args, start, horizon if end is None else end)
 
-    def _recognize(self, t: int, final: bool) -> list[Occurrence]:
+    def _on_events(self, t: int) -> list[Occurrence]:
+        """Recognize again the chronicles the events since the last tick may change."""
+        affected, facts_changed = self._affected, self._dirty
+        self._affected, self._dirty = {}, False
         self._forget(t)
+        out = []
+        for part in self._parts:
+            hit = facts_changed and part.uses_facts
+            if not hit:
+                latest = self._separator_start(part, t)
+                if latest is not None and not self._last_point_possible(part, t):
+                    latest = None
+                if latest is None:  # the recognition point cannot lie at t - D + 1 or later
+                    self._drop_pending(part.name)
+                    continue
+                hit = any(
+                    a < latest or c in part.last_channels for c, a in affected.items() if c in part.channels
+                )
+            if hit:
+                out += self._recognize(part, t, final=False)
+        return out
+
+    def _separator_start(self, part: _Part, t: int) -> int | None:
+        """Start of the latest separator interval the recognition point may still lie in.
+
+        The separator is an edge item of a gestalt over the last two points: the previous
+        point lies before the edge's second run, so every point but the last lies before
+        the start of that run. ``inf`` when the chronicle has no separator.
+        """
+        if part.separator is None:
+            return np.iinfo(np.int64).max
+        c, kind = part.separator
+        since = t - part.delay + 1
+        latest = None
+        for e in reversed(self._edges[c]):
+            if e.kind != kind:
+                continue
+            if e.target.end is not None and e.target.end < since:
+                break
+            latest = e.t2 if latest is None else max(latest, e.t2)
+        return latest
+
+    def _last_point_possible(self, part: _Part, t: int) -> bool:
+        """Can the recognition point lie at ``t - D + 1`` or later (its own conditions only)?"""
+        since, end = t - part.delay + 1, t + self._lookahead
+        spans = [(since, end)]
+        for c, kind in part.last_conditions:
+            mine = []
+            if kind in ("h", "l"):
+                level = H if kind == "h" else L
+                for r in reversed(self._runs[c]):
+                    r_end = end if r.end is None else r.end
+                    if r_end < since:
+                        break
+                    if r.level == level:
+                        mine.append((r.start, r_end))
+            else:
+                edge_kind = "rise" if kind == "rh" else "fall"
+                for e in reversed(self._edges[c]):
+                    e_end = end if e.target.end is None else e.target.end
+                    if e_end < since:
+                        break
+                    if e.kind == edge_kind:
+                        mine.append((e.t2, e_end))
+            spans = [(max(a, b), min(x, y)) for a, x in spans for b, y in mine if max(a, b) <= min(x, y)]
+            if not spans:
+                return False
+        return True
+
+    def _drop_pending(self, name: str) -> None:
+        for key in [k for k in self._pending if k[0] == name]:
+            del self._pending[key]
+        self._next_confirm = min((c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max)
+
+    def _recognize(self, part: _Part, t: int, final: bool) -> list[Occurrence]:
         horizon = t if final else t + self._lookahead
-        text = qualitative_facts(self._channel_facts(horizon), horizon + 1, self._fact_intervals(horizon))
+        text = qualitative_facts(
+            self._channel_facts(horizon, part), horizon + 1, self._fact_intervals(horizon) if part.uses_facts else ()
+        )
         self.calls += 1
-        occs = to_occurrences(self.program, solve(self.program, text), self.dt_s)
-        self._pending.clear()
+        self.calls_by[part.name] = self.calls_by.get(part.name, 0) + 1
+        occs = to_occurrences(part.program, solve(part.program, text), self.dt_s)
+        for key in [k for k in self._pending if k[0] == part.name]:
+            del self._pending[key]
         out = []
         for o in occs:
             key = (o.chronicle, o.tick, o.fact_args)
-            delay = self._delay[o.chronicle]
-            if key in self._reported or o.tick < t - delay + 1:
+            if key in self._reported or o.tick < t - part.delay + 1:
                 continue
-            if final or o.tick + delay - 1 <= t:
+            if final or o.tick + part.delay - 1 <= t:
                 out.append(self._report(key, o, t))
             else:
-                self._pending[key] = (o.tick + delay - 1, o)
+                self._pending[key] = (o.tick + part.delay - 1, o)
         self._next_confirm = min((c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max)
         return out
 
