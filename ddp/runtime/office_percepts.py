@@ -146,6 +146,10 @@ class OfficePerception:
         self.passed_doors: list[tuple[float, float, int]] = []
         self._wander = 0.0
 
+    def forget_passed_doors(self) -> None:
+        """End the refractory time of passed doors (e.g. when an operator asks to leave a room)."""
+        self.passed_doors.clear()
+
     # -- per tick ----------------------------------------------------------------------
     def update(self, r: Readings) -> OfficePercepts:
         p, q, dt = self.p, self.params, self.dt_s
