@@ -9,7 +9,8 @@ from pathlib import Path
 import click
 
 
-def _plot_activations(frame, path: Path, title: str) -> None:  # noqa: ANN001
+def _plot_activations(frame, path: Path, title: str, recognition=None) -> None:  # noqa: ANN001
+    """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available."""
     try:
         from ddp.recognizer.plot import plot_activations
     except ImportError:
@@ -17,7 +18,12 @@ def _plot_activations(frame, path: Path, title: str) -> None:  # noqa: ANN001
 
         plot_activations_simple(frame, path, title=title)
         return
-    plot_activations(frame, path, title=title)
+    import matplotlib.pyplot as plt
+
+    occurrences = recognition.occurrences if recognition is not None else ()
+    chronicles = recognition.chronicles if recognition is not None else None
+    fig = plot_activations(frame, occurrences, path=path, chronicles=chronicles, title=title)
+    plt.close(fig)
 
 
 @click.command(name="run")
@@ -96,7 +102,9 @@ def run(
 
         act = pl.read_parquet(run_dir / "activations.parquet")
         truth = pl.read_parquet(run_dir / "truth.parquet")
-        _plot_activations(act, run_dir / "activations.png", f"{sc.name}, seed {seed_}")
+        _plot_activations(
+            act, run_dir / "activations.png", f"{sc.name}, seed {seed_}", parts.recognition
+        )
         plot_trajectory(
             parts.world.arena, truth, run_dir / "trajectory.png", f"{sc.name}, seed {seed_}"
         )
