@@ -1,0 +1,1 @@
+"""ASP files of the domain-independent belief-update policy (package data)."""
