@@ -52,7 +52,9 @@ def read_log(path: str | Path) -> ActivationLog:
         raise InputError(path, "no such file")
     suffix = path.suffix.lower()
     if suffix not in SUFFIXES:
-        raise InputError(path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})")
+        raise InputError(
+            path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})"
+        )
     try:
         frame = _read_frame(path, suffix)
     except InputError:
@@ -119,7 +121,9 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
         bad = ~np.isfinite(x)
         if bad.any():
             row = int(np.flatnonzero(bad)[0])
-            raise InputError(path, f"non-finite value {x[row]} in column '{col}'", row + 1, col_index, col)
+            raise InputError(
+                path, f"non-finite value {x[row]} in column '{col}'", row + 1, col_index, col
+            )
     time = frame.get_column("time").to_numpy()
     time_col = frame.columns.index("time") + 1
     steps = np.diff(time)
@@ -127,8 +131,10 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
         back = steps <= 0
         if back.any():
             row = int(np.flatnonzero(back)[0]) + 1
-            raise InputError(path, f"time not strictly increasing at {time[row]}", row + 1, time_col, "time")
-        dt_s = float((time[-1] - time[0]) / (time.size - 1))
+            raise InputError(
+                path, f"time not strictly increasing at {time[row]}", row + 1, time_col, "time"
+            )
+        dt_s = float(f"{(time[-1] - time[0]) / (time.size - 1):.12g}")
         off = np.abs(steps - dt_s) > UNIFORM_RTOL * dt_s
         if off.any():
             row = int(np.flatnonzero(off)[0]) + 1

@@ -7,7 +7,13 @@ decides) and ``online`` (tick by tick) -> ``plot``.
 
 from __future__ import annotations
 
-from ddp.recognizer.language import Chronicle, ChronicleSet, SignalParams, load_chronicles, parse_text
+from ddp.recognizer.language import (
+    Chronicle,
+    ChronicleSet,
+    SignalParams,
+    load_chronicles,
+    parse_text,
+)
 from ddp.recognizer.matching import recognize
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.online import OnlineRecognizer

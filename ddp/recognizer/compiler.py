@@ -26,7 +26,6 @@ ASP_DIR = Path(__file__).with_name("asp")
 STATIC_FILES = ("qualitative.lp", "chronicles.lp")
 
 
-
 @cache
 def static_program() -> str:
     """The chronicle-independent rules."""
@@ -83,7 +82,9 @@ class Program:
     def text(self) -> str:
         """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``."""
         steps = max((len(c.points) for c in self.chronicles), default=1) - 1
-        return "\n".join([static_program(), *(step_rules(k) for k in range(steps)), self.generated()])
+        return "\n".join(
+            [static_program(), *(step_rules(k) for k in range(steps)), self.generated()]
+        )
 
     def channel_names(self) -> dict[tuple[str, TickParams], str]:
         return {(ch.signal, ch.params): ch.name for ch in self.channels}
@@ -122,7 +123,9 @@ def compile_chronicles(chronicles: ChronicleSet, dt_s: float) -> Program:
     return Program(dt_s, compiled, tuple(chans.values()))
 
 
-def reduce_gestalts(c: Chronicle) -> tuple[list[dict[tuple[str, str], None]], list[dict[tuple[str, str], None]]]:
+def reduce_gestalts(
+    c: Chronicle,
+) -> tuple[list[dict[tuple[str, str], None]], list[dict[tuple[str, str], None]]]:
     """Per point the unary conditions ``(signal, kind)``; per pair (k, k+1) the shared keys."""
     order = {p: i for i, p in enumerate(c.points)}
     unary: list[dict[tuple[str, str], None]] = [{} for _ in c.points]
@@ -136,7 +139,9 @@ def reduce_gestalts(c: Chronicle) -> tuple[list[dict[tuple[str, str], None]], li
                 for k in range(i, j + 1):
                     unary[k][(s, key)] = None
             else:
-                span, first, second = ("rs", "rl", "rh") if it.kind == "rise" else ("fs", "fh", "fl")
+                span, first, second = (
+                    ("rs", "rl", "rh") if it.kind == "rise" else ("fs", "fh", "fl")
+                )
                 key = span
                 unary[i][(s, first)] = None
                 unary[j][(s, second)] = None
@@ -149,10 +154,21 @@ def reduce_gestalts(c: Chronicle) -> tuple[list[dict[tuple[str, str], None]], li
 
 _FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
 # The unary kinds whose interval ids a pair key (signal, key) is read from.
-_KEY_OF = {"h": "h", "l": "l", "rs": "rs", "rl": "rs", "rh": "rs", "fs": "fs", "fh": "fs", "fl": "fs"}
+_KEY_OF = {
+    "h": "h",
+    "l": "l",
+    "rs": "rs",
+    "rl": "rs",
+    "rh": "rs",
+    "fs": "fs",
+    "fh": "fs",
+    "fl": "fs",
+}
 
 
-def _compile_one(c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float) -> CompiledChronicle:
+def _compile_one(
+    c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float
+) -> CompiledChronicle:
     name = q(c.name)
     used = {s: chans[(s, c.tick_params(s, dt_s))] for s in c.signals}
     order = {p: i for i, p in enumerate(c.points)}
@@ -161,14 +177,19 @@ def _compile_one(c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_
     bterm = f"b({', '.join(_var(v) for v in variables)})" if variables else "u"
     bounds = tuple((order[b.start], order[b.end], b.ticks(dt_s)) for b in c.bounds)
 
-    lines = [f"% --- chronicle {c.name}: points " + " < ".join(f"{p}={i}" for i, p in enumerate(c.points))]
+    lines = [
+        f"% --- chronicle {c.name}: points "
+        + " < ".join(f"{p}={i}" for i, p in enumerate(c.points))
+    ]
     for g in c.gestalts:
         lines.append(f"%   [{g.start}, {g.end}] " + ", ".join(str(it) for it in g.items))
     for b in c.bounds:
         lines.append(f"%   within {b.end} - {b.start} <= {b.seconds:g}s")
     lines.append(f"last({name}, {len(c.points) - 1}).")
     for i, j, d in bounds:
-        lines.append(f"within({name}, {i}, {j}, {d}).   % {c.points[j]} - {c.points[i]} <= {d} ticks")
+        lines.append(
+            f"within({name}, {i}, {j}, {d}).   % {c.points[j]} - {c.points[i]} <= {d} ticks"
+        )
     if c.holds:
         body = ", ".join(f"fint(_, {q(h.predicate)}, {_args(h.args)}, _, _)" for h in c.holds)
         lines.append(f"bind({name}, {bterm}) :- {body}.")

@@ -210,7 +210,12 @@ def _describe(expected: Iterable[str]) -> str:
 
 def parse_text(text: str, path: str | Path | None = None) -> list[Chronicle]:
     """Parse one file's text into chronicles (signal settings resolved); InputError on errors."""
-    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+    from lark.exceptions import (
+        UnexpectedCharacters,
+        UnexpectedEOF,
+        UnexpectedInput,
+        UnexpectedToken,
+    )
 
     if not text.endswith("\n"):
         text += "\n"
@@ -218,9 +223,16 @@ def parse_text(text: str, path: str | Path | None = None) -> list[Chronicle]:
         tree = _parser().parse(text)
     except UnexpectedToken as exc:
         tok = exc.token
-        shown = "end of line" if tok.type == "_NL" else ("end of file" if tok.type == "$END" else repr(str(tok)))
+        shown = (
+            "end of line"
+            if tok.type == "_NL"
+            else ("end of file" if tok.type == "$END" else repr(str(tok)))
+        )
         raise InputError(
-            path, f"unexpected {shown}; expected {_describe(exc.accepts or exc.expected)}", exc.line, exc.column
+            path,
+            f"unexpected {shown}; expected {_describe(exc.accepts or exc.expected)}",
+            exc.line,
+            exc.column,
         ) from None
     except UnexpectedCharacters as exc:
         raise InputError(
@@ -232,10 +244,15 @@ def parse_text(text: str, path: str | Path | None = None) -> list[Chronicle]:
     except UnexpectedEOF as exc:
         lines = text.splitlines()
         raise InputError(
-            path, f"unexpected end of file; expected {_describe(exc.expected)}", len(lines), len(lines[-1]) + 1
+            path,
+            f"unexpected end of file; expected {_describe(exc.expected)}",
+            len(lines),
+            len(lines[-1]) + 1,
         ) from None
     except UnexpectedInput as exc:  # pragma: no cover - other lark errors
-        raise InputError(path, str(exc), getattr(exc, "line", 1), getattr(exc, "column", 1)) from None
+        raise InputError(
+            path, str(exc), getattr(exc, "line", 1), getattr(exc, "column", 1)
+        ) from None
     return _Builder(path).build(tree)
 
 
@@ -255,7 +272,10 @@ def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
             if c.name in seen:
                 first = seen[c.name]
                 raise InputError(
-                    p, f"chronicle '{c.name}' already defined at {first.path}:{first.line}", c.line, 1
+                    p,
+                    f"chronicle '{c.name}' already defined at {first.path}:{first.line}",
+                    c.line,
+                    1,
                 )
             seen[c.name] = c
             out.append(c)
@@ -266,7 +286,12 @@ def parse_duration(text: str, path, line: int, col: int) -> float:
     """``0.3s`` or ``250ms`` -> seconds; InputError otherwise."""
     m = _DURATION.match(text)
     if not m:
-        raise InputError(path, f"bad duration '{text}': expected a number with unit s or ms (0.3s, 250ms)", line, col)
+        raise InputError(
+            path,
+            f"bad duration '{text}': expected a number with unit s or ms (0.3s, 250ms)",
+            line,
+            col,
+        )
     value = float(m.group(1) + (m.group(2) or ""))
     return value / 1000.0 if m.group(3) == "ms" else value
 
@@ -279,8 +304,12 @@ class _Builder:
 
     def err(self, message: str, node) -> InputError:
         meta = getattr(node, "meta", None)
-        line = getattr(node, "line", None) or (meta.line if meta is not None and not meta.empty else 1)
-        col = getattr(node, "column", None) or (meta.column if meta is not None and not meta.empty else 1)
+        line = getattr(node, "line", None) or (
+            meta.line if meta is not None and not meta.empty else 1
+        )
+        col = getattr(node, "column", None) or (
+            meta.column if meta is not None and not meta.empty else 1
+        )
         return InputError(self.path, message, line, col)
 
     def build(self, tree) -> list[Chronicle]:
@@ -291,12 +320,19 @@ class _Builder:
         for stmt in tree.children:
             if stmt.data == "signal":
                 name_tok, *settings = stmt.children
-                target = defaults if str(name_tok) == "default" else per_signal.setdefault(str(name_tok), {})
+                target = (
+                    defaults
+                    if str(name_tok) == "default"
+                    else per_signal.setdefault(str(name_tok), {})
+                )
                 target.update(self.settings(settings))
             else:
                 c = self.chronicle(stmt)
                 if c.name in names:
-                    raise self.err(f"chronicle '{c.name}' already defined at line {names[c.name]}", stmt.children[0])
+                    raise self.err(
+                        f"chronicle '{c.name}' already defined at line {names[c.name]}",
+                        stmt.children[0],
+                    )
                 names[c.name] = c.line
                 chronicles.append(c)
         for sig, values in per_signal.items():
@@ -321,7 +357,9 @@ class _Builder:
             key_tok, val_tok = node.children
             key, val = str(key_tok), str(val_tok)
             if key not in PARAM_KEYS:
-                raise self.err(f"unknown key '{key}'; expected one of {', '.join(PARAM_KEYS)}", key_tok)
+                raise self.err(
+                    f"unknown key '{key}'; expected one of {', '.join(PARAM_KEYS)}", key_tok
+                )
             if key in ("hi", "lo", "tol"):
                 if not _NUMBER.match(val):
                     raise self.err(f"bad number '{val}' for {key}", val_tok)
@@ -355,7 +393,10 @@ class _Builder:
                     if str(t) in points[:i]:
                         raise self.err(f"point '{t}' declared twice", t)
         if points is None:
-            raise self.err(f"chronicle '{name}' has no 'points' statement (expected 'points P0 < P1 < …')", name_tok)
+            raise self.err(
+                f"chronicle '{name}' has no 'points' statement (expected 'points P0 < P1 < …')",
+                name_tok,
+            )
         order = {p: i for i, p in enumerate(points)}
 
         def point(tok) -> str:
@@ -366,7 +407,9 @@ class _Builder:
         def ordered(a_tok, b_tok, what: str) -> tuple[str, str]:
             a, b = point(a_tok), point(b_tok)
             if order[a] >= order[b]:
-                raise self.err(f"{what} [{a}, {b}] goes backwards: '{a}' must come before '{b}'", a_tok)
+                raise self.err(
+                    f"{what} [{a}, {b}] goes backwards: '{a}' must come before '{b}'", a_tok
+                )
             return a, b
 
         items_seen: set[Item] = set()
@@ -383,7 +426,9 @@ class _Builder:
                 b_tok, a_tok, d_tok = stmt.children
                 a, b = point(a_tok), point(b_tok)
                 if order[a] >= order[b]:
-                    raise self.err(f"within {b} - {a} goes backwards: '{a}' must come before '{b}'", b_tok)
+                    raise self.err(
+                        f"within {b} - {a} goes backwards: '{a}' must come before '{b}'", b_tok
+                    )
                 seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
                 bounds.append(Bound(a, b, seconds))
             elif kind == "trigger":
@@ -407,13 +452,20 @@ class _Builder:
         if len(points) < 2:
             raise self.err(f"chronicle '{name}' needs at least two points", name_tok)
         if not gestalts:
-            raise self.err(f"chronicle '{name}' has no gestalt (expected '[P, Q] hi(S), …')", name_tok)
+            raise self.err(
+                f"chronicle '{name}' has no gestalt (expected '[P, Q] hi(S), …')", name_tok
+            )
         if trigger is not None and trigger not in items_seen:
-            raise self.err(f"trigger {trigger} is not one of the chronicle's qualitative activations", trigger_node)
+            raise self.err(
+                f"trigger {trigger} is not one of the chronicle's qualitative activations",
+                trigger_node,
+            )
         bound_vars = {v for h in holds for v in h.variables}
         for a in fact_args:
             if a.startswith("?") and a not in bound_vars:
-                raise self.err(f"fact variable '{a}' is not bound by any 'holds' statement", fact_node)
+                raise self.err(
+                    f"fact variable '{a}' is not bound by any 'holds' statement", fact_node
+                )
         return Chronicle(
             name=name,
             points=points,
@@ -431,7 +483,10 @@ class _Builder:
     def item(self, node) -> Item:
         kind_tok, sig_tok = node.children
         if str(kind_tok) not in KINDS:
-            raise self.err(f"unknown qualitative activation '{kind_tok}'; expected hi, lo, rise or fall", kind_tok)
+            raise self.err(
+                f"unknown qualitative activation '{kind_tok}'; expected hi, lo, rise or fall",
+                kind_tok,
+            )
         return Item(str(kind_tok), str(sig_tok))
 
     def args(self, node) -> tuple[str, ...]:

@@ -6,8 +6,6 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from ddp.errors import InputError
 from ddp.logio import ActivationLog, as_log
 from ddp.recognizer.compiler import Channel, Program, compile_chronicles, q
@@ -45,7 +43,9 @@ def check_signals(chronicles: ChronicleSet, columns: list[str], path=None) -> No
 
 def extract(log: ActivationLog, program: Program) -> dict[str, Qualitative]:
     """Qualitative activations of every channel the program uses (channel name -> runs)."""
-    return {ch.name: qualitative(ch.signal, log.values(ch.signal), ch.params) for ch in program.channels}
+    return {
+        ch.name: qualitative(ch.signal, log.values(ch.signal), ch.params) for ch in program.channels
+    }
 
 
 @dataclass(frozen=True)
@@ -87,7 +87,9 @@ def bucket_width(n_runs: int, n_ticks: int) -> int:
 
 
 def qualitative_facts(
-    quals: Mapping[str, Qualitative | ChannelFacts], n_ticks: int, facts: Iterable[FactInterval] = ()
+    quals: Mapping[str, Qualitative | ChannelFacts],
+    n_ticks: int,
+    facts: Iterable[FactInterval] = (),
 ) -> str:
     """The ASP facts: valid runs, edges and fact intervals (never one per tick)."""
     chans = {k: v if isinstance(v, ChannelFacts) else ChannelFacts.of(v) for k, v in quals.items()}
@@ -160,7 +162,9 @@ def _binding(sym) -> tuple[str, ...]:
     return tuple(a.string if a.type.name == "String" else str(a) for a in sym.arguments)
 
 
-def to_occurrences(program: Program, matches: Iterable[Match], dt_s: float, time0: float = 0.0) -> list[Occurrence]:
+def to_occurrences(
+    program: Program, matches: Iterable[Match], dt_s: float, time0: float = 0.0
+) -> list[Occurrence]:
     """Typed occurrences from raw matches (points named, fact dated and instantiated)."""
     out = []
     for m in matches:

@@ -20,7 +20,13 @@ import numpy as np
 
 from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
 from ddp.recognizer.language import ChronicleSet
-from ddp.recognizer.matching import ChannelFacts, check_signals, qualitative_facts, solve, to_occurrences
+from ddp.recognizer.matching import (
+    ChannelFacts,
+    check_signals,
+    qualitative_facts,
+    solve,
+    to_occurrences,
+)
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, M
 
@@ -65,7 +71,9 @@ class _Part:
         by_signal = {ch.signal: index[(ch.signal, ch.params)] for ch in program.channels}
         unary, _ = reduce_gestalts(c)
         last = frozenset(by_signal[s] for s, _ in unary[-1])
-        conditions = tuple((by_signal[s], kind) for s, kind in unary[-1] if kind in ("h", "l", "rh", "fl"))
+        conditions = tuple(
+            (by_signal[s], kind) for s, kind in unary[-1] if kind in ("h", "l", "rh", "fl")
+        )
         separator = None
         for g in c.gestalts:
             if g.start == c.points[-2] and g.end == c.points[-1]:
@@ -133,9 +141,15 @@ class OnlineRecognizer:
         index = {(ch.signal, ch.params): i for i, ch in enumerate(chans)}
         self._parts = [_Part.of(cc, index, dt_s) for cc in self.program.chronicles]
         n_points = max((len(cc.points) for cc in self.program.chronicles), default=2)
-        bound_sum = max((sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0)
+        bound_sum = max(
+            (sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0
+        )
         self._lookahead = bound_sum + 2 * n_points + max(self._delay.values(), default=1) + 4
-        self._keep = horizon_ticks(self.program, round(horizon_s / dt_s)) + max(self._delay.values(), default=1) + 2
+        self._keep = (
+            horizon_ticks(self.program, round(horizon_s / dt_s))
+            + max(self._delay.values(), default=1)
+            + 2
+        )
         k = len(chans)
         self.tick = -1
         self._raw = np.full(k, 2, dtype=np.int8)  # no level yet: the first tick changes
@@ -256,7 +270,9 @@ class OnlineRecognizer:
             runs = self._runs[c]
             if runs and runs[0].end is not None and runs[0].end < old:
                 self._runs[c] = [r for r in runs if r.end is None or r.end >= old]
-                self._edges[c] = [e for e in self._edges[c] if e.target.end is None or e.target.end >= old]
+                self._edges[c] = [
+                    e for e in self._edges[c] if e.target.end is None or e.target.end >= old
+                ]
         for spans in self._facts.values():
             spans[:] = [s for s in spans if s[1] is None or s[1] >= old]
         for key in [k for k, tick in self._reported.items() if tick < old]:
@@ -267,7 +283,9 @@ class OnlineRecognizer:
         for c, name in part.channel_names.items():
             hi, lo, rise, fall = [], [], [], []
             for r in self._runs[c]:
-                (hi if r.level == H else lo).append((r.id, r.start, horizon if r.end is None else r.end))
+                (hi if r.level == H else lo).append(
+                    (r.id, r.start, horizon if r.end is None else r.end)
+                )
             for e in self._edges[c]:
                 end = horizon if e.target.end is None else e.target.end
                 row = (e.src.id, e.src.start, e.src.end, e.t2, end)
@@ -296,7 +314,9 @@ class OnlineRecognizer:
                     self._drop_pending(part.name)
                     continue
                 hit = any(
-                    a < latest or c in part.last_channels for c, a in affected.items() if c in part.channels
+                    a < latest or c in part.last_channels
+                    for c, a in affected.items()
+                    if c in part.channels
                 )
             if hit:
                 out += self._recognize(part, t, final=False)
@@ -344,7 +364,9 @@ class OnlineRecognizer:
                         break
                     if e.kind == edge_kind:
                         mine.append((e.t2, e_end))
-            spans = [(max(a, b), min(x, y)) for a, x in spans for b, y in mine if max(a, b) <= min(x, y)]
+            spans = [
+                (max(a, b), min(x, y)) for a, x in spans for b, y in mine if max(a, b) <= min(x, y)
+            ]
             if not spans:
                 return False
         return True
@@ -352,12 +374,16 @@ class OnlineRecognizer:
     def _drop_pending(self, name: str) -> None:
         for key in [k for k in self._pending if k[0] == name]:
             del self._pending[key]
-        self._next_confirm = min((c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max)
+        self._next_confirm = min(
+            (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
+        )
 
     def _recognize(self, part: _Part, t: int, final: bool) -> list[Occurrence]:
         horizon = t if final else t + self._lookahead
         text = qualitative_facts(
-            self._channel_facts(horizon, part), horizon + 1, self._fact_intervals(horizon) if part.uses_facts else ()
+            self._channel_facts(horizon, part),
+            horizon + 1,
+            self._fact_intervals(horizon) if part.uses_facts else (),
         )
         self.calls += 1
         self.calls_by[part.name] = self.calls_by.get(part.name, 0) + 1
@@ -373,7 +399,9 @@ class OnlineRecognizer:
                 out.append(self._report(key, o, t))
             else:
                 self._pending[key] = (o.tick + part.delay - 1, o)
-        self._next_confirm = min((c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max)
+        self._next_confirm = min(
+            (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
+        )
         return out
 
     def _confirm(self, t: int) -> list[Occurrence]:
@@ -382,7 +410,9 @@ class OnlineRecognizer:
             if when <= t:
                 del self._pending[key]
                 out.append(self._report(key, o, t))
-        self._next_confirm = min((c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max)
+        self._next_confirm = min(
+            (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
+        )
         return out
 
     def _report(self, key: tuple, o: Occurrence, t: int) -> Occurrence:

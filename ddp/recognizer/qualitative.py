@@ -111,12 +111,25 @@ def qualitative(signal: str, x: np.ndarray, p: TickParams) -> Qualitative:
     lev = lev[keep]
     end = np.concatenate((start[1:] - 1, [n - 1]))
     return Qualitative(
-        signal, p, n, start, end, lev, _edges(x, start, end, lev, L, H, p.tol), _edges(x, start, end, lev, H, L, p.tol)
+        signal,
+        p,
+        n,
+        start,
+        end,
+        lev,
+        _edges(x, start, end, lev, L, H, p.tol),
+        _edges(x, start, end, lev, H, L, p.tol),
     )
 
 
 def _edges(
-    x: np.ndarray, start: np.ndarray, end: np.ndarray, lev: np.ndarray, src: int, dst: int, tol: float
+    x: np.ndarray,
+    start: np.ndarray,
+    end: np.ndarray,
+    lev: np.ndarray,
+    src: int,
+    dst: int,
+    tol: float,
 ) -> Edges:
     """Edges from ``src`` runs to the next ``dst`` run with at most one M run between."""
     r = np.arange(lev.size)
@@ -165,6 +178,8 @@ def item_holds(q: Qualitative, kind: str, a: int, c: int) -> bool:
     return bool(hit.any())
 
 
-def gestalt_holds(quals: dict[str, Qualitative], items: list[tuple[str, str]], a: int, c: int) -> bool:
+def gestalt_holds(
+    quals: dict[str, Qualitative], items: list[tuple[str, str]], a: int, c: int
+) -> bool:
     """``AG(Q)[a, c]`` for items ``(kind, signal)``: every item holds over ``[a, c]``, ``a < c``."""
     return a < c and all(item_holds(quals[s], kind, a, c) for kind, s in items)

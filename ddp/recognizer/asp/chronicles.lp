@@ -15,6 +15,8 @@
 % constant when D = neg. One block of step rules per point (written out for K = 0, 1, ...)
 % keeps the program stratified, so clingo computes its single model while grounding.
 
+#defined within/4. #defined form0/6.
+
 #const inf = 1000000000.
 #const neg = -1000000000.
 

@@ -15,6 +15,9 @@
 %   rl(Ch), rh(Ch)    the L run a rise leaves / the H run it reaches (Id as for rs)
 %   fh(Ch), fl(Ch)    the H run a fall leaves / the L run it reaches
 %   fact(P, Args)     an interval where the fact holds
+#defined hi/4. #defined lo/4. #defined rise/6. #defined fall/6. #defined fint/5.
+#defined indexed/1. #defined indexed_fact/1.
+
 ivl(h(Ch), R, S, E) :- hi(Ch, R, S, E).
 ivl(l(Ch), R, S, E) :- lo(Ch, R, S, E).
 ivl(rs(Ch), R, S, E) :- rise(Ch, R, S, _, _, E).

@@ -25,9 +25,10 @@ cform@J(C, B, L, @K, neg, Z) :- hold@J(C, B, L, _, _, A), piece@K(C, B, A, Z, _)
 
 % Metric bounds on point @J:  p_@J - p_P <= D  <=>  D_P <= D and z <= V_P + D.
 broken@J(C, B, L) :- cand@J(C, B, L, _, _), within(C, P, @J, D), cform@J(C, B, L, P, DP, _), DP > D.
-cut@J(C, B, L, Z) :- cand@J(C, B, L, H, _),
-    Z = #min { H; V + D, P : within(C, P, @J, D), cform@J(C, B, L, P, _, V) }.
-piece@J(C, B, L, Z, Y) :- cand@J(C, B, L, _, Y), cut@J(C, B, L, Z), L <= Z, not broken@J(C, B, L).
+cut@J(C, B, L, U) :- cand@J(C, B, L, _, _),
+    U = #min { inf, -1; V + D, P : within(C, P, @J, D), cform@J(C, B, L, P, _, V) }.
+piece@J(C, B, L, (H+U-|H-U|)/2, Y) :- cand@J(C, B, L, H, Y), cut@J(C, B, L, U), L <= U,
+    not broken@J(C, B, L).
 form@J(C, B, L, P, D, V) :- piece@J(C, B, L, _, _), cform@J(C, B, L, P, D, V).
 
 % Point @J as a recognition point.

@@ -1,0 +1,52 @@
+"""``ddp check FILE...``: validate input files; the checker is chosen by the file's suffix."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import click
+
+from ddp.errors import InputError
+
+
+def check_chronicles(path: Path) -> str:
+    """A chronicle file: syntax, points, intervals, keys, durations, variables."""
+    from ddp.recognizer.language import load_chronicles
+
+    chronicles = load_chronicles([path])
+    return f"{len(chronicles)} chronicle{'s' if len(chronicles) != 1 else ''}: {', '.join(chronicles.names)}"
+
+
+# suffix -> checker(path) returning a one-line summary or raising InputError. Other file
+# kinds (arenas, PDDL, influence matrices) register here.
+CHECKERS: dict[str, Callable[[Path], str]] = {
+    ".chr": check_chronicles,
+}
+
+
+@click.command(name="check")
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON object per file.")
+def check(files: tuple[str, ...], as_json: bool) -> int:
+    """Validate FILES; exit 0 if all are well formed, 2 at the first malformed one.
+
+    The kind of a file is its suffix (.chr chronicles, and whatever else is registered).
+    """
+    names: list[Path] = [Path(f) for f in files]
+    for path in names:
+        checker = CHECKERS.get(path.suffix.lower())
+        if checker is None:
+            known = ", ".join(sorted(CHECKERS))
+            raise InputError(
+                path, f"unknown file kind '{path.suffix or path.name}'; ddp check knows {known}"
+            )
+        if not path.exists():
+            raise InputError(path, "no such file")
+        summary = checker(path)
+        if as_json:
+            click.echo(json.dumps({"file": str(path), "ok": True, "summary": summary}))
+        else:
+            click.echo(f"{path}: ok ({summary})")
+    return 0

@@ -1,0 +1,42 @@
+"""``ddp compile F.chr``: print the ASP program the chronicles compile to."""
+
+from __future__ import annotations
+
+import click
+
+HEADER = """\
+% ASP program compiled by `ddp compile` from: {files}
+% for logs with a tick of {dt:g} s (durations in ticks depend on it).
+%
+% Run it with plain clingo on the qualitative facts of a log:
+%   ddp qa LOG --chronicles {first} --asp > facts.lp
+%   ddp compile {first} --dt {dt:g} > program.lp
+%   clingo program.lp facts.lp
+% The answer lists occurrence(Chronicle, Binding, Tick) and
+% witness(Chronicle, Binding, Tick, PointIndex, PointTick); Binding is u for a chronicle
+% without variables, b(...) with the values of its variables otherwise.
+"""
+
+
+@click.command(name="compile")
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option(
+    "--dt",
+    "dt_s",
+    type=float,
+    default=0.025,
+    show_default=True,
+    help="Tick period of the logs (s).",
+)
+@click.option("--generated-only", is_flag=True, help="Print only the chronicle-specific rules.")
+def compile_(files: tuple[str, ...], dt_s: float, generated_only: bool) -> int:
+    """Compile chronicle FILES to ASP and print the program, commented."""
+    from ddp.recognizer.compiler import compile_chronicles
+    from ddp.recognizer.language import load_chronicles
+
+    if dt_s <= 0:
+        raise click.BadParameter("must be positive", param_hint="--dt")
+    program = compile_chronicles(load_chronicles(files), dt_s)
+    click.echo(HEADER.format(files=", ".join(files), dt=dt_s, first=files[0]))
+    click.echo(program.generated() if generated_only else program.text())
+    return 0

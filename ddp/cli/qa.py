@@ -1,0 +1,120 @@
+"""``ddp qa LOG``: a log's qualitative activations (runs and edges), as a table, JSON or ASP."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+
+@click.command(name="qa")
+@click.argument("log", type=click.Path(dir_okay=False))
+@click.option(
+    "--chronicles",
+    "-c",
+    "chronicle_files",
+    multiple=True,
+    type=click.Path(dir_okay=False),
+    help="Use the signal parameters of these chronicle files (default: hi=0.8 lo=0.2 min=1 tick tol=0.05 for every signal).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON object instead of tables.")
+@click.option(
+    "--asp", "as_asp", is_flag=True, help="Print the ASP facts the recognizer gives clingo."
+)
+def qa(log: str, chronicle_files: tuple[str, ...], as_json: bool, as_asp: bool) -> int:
+    """List each signal's valid H and L runs and its rising and falling edges.
+
+    With --asp the output is the fact file for the program of `ddp compile`:
+    `clingo program.lp facts.lp` then recognizes the chronicles.
+    """
+    from ddp.logio import read_log
+    from ddp.recognizer.compiler import Channel
+    from ddp.recognizer.language import SignalParams, load_chronicles
+    from ddp.recognizer.matching import check_signals, qualitative_facts
+    from ddp.recognizer.qualitative import LEVEL_NAMES, H, L, qualitative
+
+    activation_log = read_log(log)
+    dt = activation_log.dt_s
+    if chronicle_files:
+        from ddp.recognizer.compiler import compile_chronicles
+
+        chronicles = load_chronicles(chronicle_files)
+        check_signals(chronicles, activation_log.signals, activation_log.path)
+        channels = list(compile_chronicles(chronicles, dt).channels)
+    else:
+        default = SignalParams().ticks(dt)
+        channels = [Channel(s, s, default) for s in activation_log.signals]
+    quals = {
+        ch.name: qualitative(ch.signal, activation_log.values(ch.signal), ch.params)
+        for ch in channels
+    }
+    if as_asp:
+        click.echo(
+            f"% qualitative activations of {log}: {activation_log.n_ticks} ticks of {dt:g} s"
+        )
+        click.echo(qualitative_facts(quals, activation_log.n_ticks), nl=False)
+        return 0
+    time0 = float(activation_log.frame.get_column("time")[0])
+
+    def at(tick: int) -> float:
+        return round(time0 + tick * dt, 9)
+
+    report = []
+    for ch in channels:
+        q = quals[ch.name]
+        runs = [
+            {
+                "level": LEVEL_NAMES[int(lv)],
+                "start": int(s),
+                "end": int(e),
+                "start_time": at(s),
+                "end_time": at(e),
+            }
+            for s, e, lv in zip(q.start.tolist(), q.end.tolist(), q.level.tolist())
+            if lv in (H, L)
+        ]
+        edges = {
+            kind: [
+                {"t1": int(a), "t2": int(b), "t1_time": at(a), "t2_time": at(b)}
+                for a, b in zip(ed.t1.tolist(), ed.t2.tolist())
+            ]
+            for kind, ed in (("rise", q.rise), ("fall", q.fall))
+        }
+        p = ch.params
+        params = {"hi": p.hi, "lo": p.lo, "min_hi": p.min_hi, "min_lo": p.min_lo, "tol": p.tol}
+        report.append(
+            {"signal": ch.signal, "channel": ch.name, "params": params, "runs": runs, **edges}
+        )
+    if as_json:
+        click.echo(
+            json.dumps(
+                {"log": str(log), "dt_s": dt, "ticks": activation_log.n_ticks, "signals": report}
+            )
+        )
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(soft_wrap=True)
+    for item in report:
+        p = item["params"]
+        table = Table(
+            title=f"{item['channel']}  (hi={p['hi']:g} lo={p['lo']:g} min_hi={p['min_hi']} min_lo={p['min_lo']} ticks, tol={p['tol']:g})",
+            title_justify="left",
+        )
+        for col in ("what", "from tick", "to tick", "from (s)", "to (s)"):
+            table.add_column(col, justify="left" if col == "what" else "right")
+        rows = [
+            (r["start"], f"{r['level']} run", r["start"], r["end"], r["start_time"], r["end_time"])
+            for r in item["runs"]
+        ]
+        rows += [
+            (e["t1"], "rise ↑", e["t1"], e["t2"], e["t1_time"], e["t2_time"]) for e in item["rise"]
+        ]
+        rows += [
+            (e["t1"], "fall ↓", e["t1"], e["t2"], e["t1_time"], e["t2_time"]) for e in item["fall"]
+        ]
+        for _, what, a, b, ta, tb in sorted(rows, key=lambda r: (r[0], r[1])):
+            table.add_row(what, str(a), str(b), f"{ta:g}", f"{tb:g}")
+        console.print(table)
+    return 0
