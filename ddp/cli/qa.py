@@ -70,13 +70,13 @@ def qa(log: str, chronicle_files: tuple[str, ...], as_json: bool, as_asp: bool) 
                 "start_time": at(s),
                 "end_time": at(e),
             }
-            for s, e, lv in zip(q.start.tolist(), q.end.tolist(), q.level.tolist())
+            for s, e, lv in zip(q.start.tolist(), q.end.tolist(), q.level.tolist(), strict=False)
             if lv in (H, L)
         ]
         edges = {
             kind: [
                 {"t1": int(a), "t2": int(b), "t1_time": at(a), "t2_time": at(b)}
-                for a, b in zip(ed.t1.tolist(), ed.t2.tolist())
+                for a, b in zip(ed.t1.tolist(), ed.t2.tolist(), strict=False)
             ]
             for kind, ed in (("rise", q.rise), ("fall", q.fall))
         }

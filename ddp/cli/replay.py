@@ -47,10 +47,7 @@ def replay(
     chronicles = load_chronicles(chronicle_files)
     activation_log = read_log(log)
     check_signals(chronicles, activation_log.signals, activation_log.path)
-    if online:
-        occs = _online(activation_log, chronicles)
-    else:
-        occs = recognize(activation_log, chronicles)
+    occs = _online(activation_log, chronicles) if online else recognize(activation_log, chronicles)
     if plot_path:
         from ddp.recognizer.plot import plot_activations
 

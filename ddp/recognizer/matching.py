@@ -61,7 +61,7 @@ class ChannelFacts:
     def of(cls, qu: Qualitative) -> ChannelFacts:
         def runs(level: int) -> list:
             idx, s, e = qu.runs(level)
-            return list(zip(idx.tolist(), s.tolist(), e.tolist()))
+            return list(zip(idx.tolist(), s.tolist(), e.tolist(), strict=False))
 
         def edges(ed) -> list:
             return list(
@@ -71,6 +71,7 @@ class ChannelFacts:
                     ed.t1.tolist(),
                     ed.t2.tolist(),
                     qu.end[ed.target].tolist(),
+                    strict=False,
                 )
             )
 
@@ -171,7 +172,7 @@ def to_occurrences(
         cc = program.by_name(m.chronicle)
         c = cc.chronicle
         points = {p: m.points[i] for i, p in enumerate(c.points)}
-        env = dict(zip(cc.variables, m.binding))
+        env = dict(zip(cc.variables, m.binding, strict=False))
         args = tuple(env.get(a, a) for a in c.fact_args)
         fact_tick = points[c.dated_at]
         out.append(

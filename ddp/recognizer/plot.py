@@ -67,7 +67,7 @@ def plot_activations(
     }
     dt = float(time[1] - time[0]) if time.size > 1 else 1.0
     t0 = float(time[0]) if time.size else 0.0
-    for ax, name in zip(axes, names):
+    for ax, name in zip(axes, names, strict=False):
         x = frame.get_column(name).to_numpy()
         p = params.get(name, SignalParams())
         ax.axhspan(
