@@ -77,7 +77,9 @@ class TurnToDoor(LowLevelBehavior):
     def on_force(self, p: P, a: A) -> float:
         if not (p.door_known and p.door_abeam):
             return 0.0
-        return self.k_on * a["CloseToDoor"] * (0.0 if p.door_aligned else 1.0)
+        # only a clearly active CloseToDoor (above one half) lets TurnToDoor in
+        close = max(0.0, 2.0 * a["CloseToDoor"] - 1.0)
+        return self.k_on * close * (0.0 if p.door_aligned else 1.0)
 
     def off_force(self, p: P, a: A) -> float:
         return self.k_off * (a["GoThruDoor"] + (1.0 - a["CloseToDoor"]) + a["TimeOut"])
@@ -152,7 +154,7 @@ class _FollowWall(LowLevelBehavior):
         elif front < see:
             turn = 1.5 * (front - self.wall_ref_m)
         else:
-            turn = 0.3
+            turn = 0.0  # across a door or gap: keep the heading
         return (self.side * _clip(turn, 0.8), WALL_SPEED)
 
 

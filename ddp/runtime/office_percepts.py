@@ -23,6 +23,7 @@ from ddp.sim.world import Readings, wrap_angle
 class OfficeParams:
     wall_see_m: float = 0.6  # an IR side range below this sees a wall
     wall_ref_m: float = 0.4  # wall-following distance (robot side to wall)
+    wall_lost_s: float = 2.0  # both side sensors free this long: the wall has ended
     danger_ahead_m: float = 0.45  # obstacle this close in the swept path: avoid
     danger_half_width_m: float = 0.33
     repulse_m: float = 0.7
@@ -133,8 +134,8 @@ class OfficePerception:
         self.tick = 0
         self._left = Smooth(0.35, dt_s)
         self._right = Smooth(0.35, dt_s)
-        self._left_free = Smooth(0.6, dt_s)
-        self._right_free = Smooth(0.6, dt_s)
+        self._left_free = HeldFor(self.params.wall_lost_s, dt_s)
+        self._right_free = HeldFor(self.params.wall_lost_s, dt_s)
         self._danger = SeenWithin(0.3, dt_s)
         self._corridor = Smooth(0.5, dt_s)
         self._aligned = HeldFor(0.2, dt_s)
@@ -163,8 +164,8 @@ class OfficePerception:
         p.left_seen = self._left.update(1.0 if p.left_wall else 0.0)
         p.right_seen = self._right.update(1.0 if p.right_wall else 0.0)
         free = self.spec.ir_range_m - 0.03
-        p.left_free = self._left_free.update(1.0 if (lf >= free and lr >= free) else 0.0)
-        p.right_free = self._right_free.update(1.0 if (rf >= free and rr >= free) else 0.0)
+        p.left_free = 1.0 if self._left_free.update(lf >= free and lr >= free) else 0.0
+        p.right_free = 1.0 if self._right_free.update(rf >= free and rr >= free) else 0.0
         b = r.bumpers
         p.bump_front = b[0] or b[1]
         p.bump_back = b[2] or b[3]

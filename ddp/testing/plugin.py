@@ -11,7 +11,9 @@ def test_enters_the_room(ddp_run):
 ```
 
 ``ddp_run(path, seed=0, seconds=None, **overrides)`` runs the scenario once per session
-for each distinct (path, seed, seconds) and returns the cached :class:`ddp.ScenarioRun`;
+for each distinct (path, seed, seconds, overrides) and returns the cached
+:class:`ddp.ScenarioRun` (runs with unhashable overrides such as ``hooks=[...]`` are not
+cached);
 runs are written under pytest's temporary directory, or under ``--ddp-runs DIR`` to keep
 them for inspection (``ddp shell``, ``ddp plot``).
 """
@@ -41,6 +43,14 @@ def pytest_configure(config: pytest.Config) -> None:
     )
 
 
+def _hashable(value: Any) -> bool:
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
+
+
 @pytest.fixture(scope="session")
 def ddp_run(
     request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
@@ -53,9 +63,12 @@ def ddp_run(
     cache: dict[tuple, Any] = {}
 
     def run(path: str | Path, seed: int = 0, seconds: float | None = None, **overrides: Any) -> Any:
-        key = (str(Path(path).resolve()), seed, seconds, tuple(sorted(overrides.items(), key=str)))
+        name = f"{Path(path).resolve().name}-seed{seed}-{len(cache)}"
+        if not all(_hashable(v) for v in overrides.values()):  # e.g. hooks: never cached
+            cache[("uncached", len(cache))] = None
+            return run_scenario(path, seed=seed, seconds=seconds, out=base / name, **overrides)
+        key = (str(Path(path).resolve()), seed, seconds, tuple(sorted(overrides.items())))
         if key not in cache:
-            name = f"{Path(path).resolve().name}-seed{seed}-{len(cache)}"
             cache[key] = run_scenario(
                 path, seed=seed, seconds=seconds, out=base / name, **overrides
             )
