@@ -10,6 +10,7 @@ problems are cached by path and modification time; callers get a copy they may c
 from __future__ import annotations
 
 import re
+import warnings
 from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -58,7 +59,9 @@ def _read_cached(
     quiet_environment()
     blamed = problem if problem is not None else domain
     try:
-        return PDDLReader().parse_problem(domain, problem)
+        with warnings.catch_warnings():  # the reader uses deprecated pyparsing names
+            warnings.simplefilter("ignore", DeprecationWarning)
+            return PDDLReader().parse_problem(domain, problem)
     except Exception as exc:  # the reader raises many unrelated types; map them all
         raise _input_error(exc, Path(blamed)) from None
 

@@ -1,0 +1,59 @@
+"""At(door) from a pose estimate, with hysteresis."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import OFFICE_RULES
+
+from ddp.beliefbase import BeliefBase, Door, DoorLocalizer, LocalizationHook, Source
+
+DOORS = [Door("doora", "rooma", 0.0, 0.0), Door("doorb", "roomb", 3.0, 0.0)]
+
+
+def kinds(changes):
+    return [(c.kind, str(c.atom)) for c in changes]
+
+
+def test_enter_and_exit_radius_give_hysteresis():
+    loc = DoorLocalizer(DOORS, enter_radius_m=0.5, exit_radius_m=0.8)
+    assert loc.update((1.0, 0.0)) == []
+    assert kinds(loc.update((0.45, 0.0))) == [("assert", "At(doora)")]
+    assert loc.update((0.7, 0.0)) == []  # between the radii: still at the door
+    assert loc.update((0.3, 0.1)) == []  # no repeated assertion
+    assert kinds(loc.update((0.85, 0.0))) == [("retract", "At(doora)")]
+    assert loc.update((0.7, 0.0)) == []  # outside the enter radius: not at the door again
+
+
+def test_nearer_door_takes_over():
+    loc = DoorLocalizer([Door("d1", "r1", 0.0, 0.0), Door("d2", "r2", 0.6, 0.0)], 0.5, 0.8)
+    loc.update((0.1, 0.0))
+    assert kinds(loc.update((0.55, 0.0))) == [("retract", "At(d1)"), ("assert", "At(d2)")]
+
+
+def test_bad_radii():
+    with pytest.raises(ValueError):
+        DoorLocalizer(DOORS, enter_radius_m=1.0, exit_radius_m=0.5)
+
+
+class _State:
+    def __init__(self, pose):
+        self.odometry_pose = pose
+
+
+def test_hook_updates_the_belief_base_from_the_odometry_pose():
+    base = BeliefBase([OFFICE_RULES])
+    hook = LocalizationHook(base, DOORS, 0.5, 0.8)
+    base.seed(hook.localizer.door_facts(), 0.0, Source("domain"))
+    seen = []
+    hook.on_events = seen.extend
+    for tick, x in enumerate([2.0, 2.6, 2.9, 3.0, 3.5, 4.0]):
+        hook.on_tick(tick, tick / 40, _State((x, 0.0, 0.0)))
+    facts = [(e.event, e.fact) for e in seen]
+    assert facts == [
+        ("asserted", "At(doorb)"),
+        ("accepted", "CloseTo(roomb)"),
+        ("retracted", "At(doorb)"),
+        ("retracted", "CloseTo(roomb)"),
+    ]
+    assert seen[0].source.kind == "localization" and seen[0].source.detail["door"] == "doorb"
+    assert seen[0].time == pytest.approx(1 / 40)  # x = 2.6 is 0.4 m from doorb
