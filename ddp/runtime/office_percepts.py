@@ -33,6 +33,7 @@ class OfficeParams:
     door_near_m: float = 1.8  # evidence for CloseToDoor within this distance
     door_abeam_m: float = 0.35  # "on a level with the door": centre this far ahead at most
     door_memory_s: float = 30.0
+    door_behind_m: float = 0.8  # a door this far behind, not passed through, is forgotten
     door_refractory_s: float = 25.0  # a passed door is ignored this long
     door_passed_hold_s: float = 4.0  # 'just passed a door' lasts this long
     corridor_max_width_m: float = 2.8
@@ -240,6 +241,11 @@ class OfficePerception:
             found.append((ax, ay, cx, cy, width))
         return found
 
+    def _behind(self, door: TrackedDoor, ox: float, oy: float, c: float, s: float) -> bool:
+        """The door's centre lies well behind the robot, and the robot is not through it."""
+        dx, dy = door.cx - ox, door.cy - oy
+        return c * dx + s * dy < -self.params.door_behind_m and dx * door.nx + dy * door.ny > 0
+
     def _update_door(self, r: Readings, openings: list[tuple]) -> None:
         p, q = self.p, self.params
         ox, oy, oa = r.odometry
@@ -266,15 +272,21 @@ class OfficePerception:
                 door.nx, door.ny = nx / norm, ny / norm
                 door.width_m += k * (width - door.width_m)
                 door.last_seen_tick = self.tick
-            elif door is None or (
-                not self._abeam.value
-                and math.hypot(wx - ox, wy - oy) < math.hypot(door.cx - ox, door.cy - oy) - 0.5
+            elif (
+                door is None
+                or self._behind(door, ox, oy, c, s)
+                or (
+                    not self._abeam.value
+                    and math.hypot(wx - ox, wy - oy) < math.hypot(door.cx - ox, door.cy - oy) - 0.5
+                )
             ):
                 self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
         door = self.door
         memory = round(q.door_memory_s / self.dt_s)
         if door is not None and self.tick - door.last_seen_tick > memory:
             door = self.door = None
+        if door is not None and self._behind(door, ox, oy, c, s):
+            door = self.door = None  # driven past without entering: forget it
         if door is None:
             p.door_known = False
             p.door_near = self._near.update(0.0)
