@@ -107,11 +107,16 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
 
     if "time" not in frame.columns:
         raise InputError(path, "missing 'time' column", 1, 1)
-    for col, dtype in frame.schema.items():
-        if not dtype.is_numeric():
-            raise InputError(path, f"column '{col}' is not numeric ({dtype})", 1, 1, col)
     if frame.height == 0:
         raise InputError(path, "empty log: no data rows", 1, 1)
+    for col_index, (col, dtype) in enumerate(frame.schema.items(), start=1):
+        if not dtype.is_numeric():
+            column = frame.get_column(col)
+            bad = column.is_not_null() & column.cast(pl.Float64, strict=False).is_null()
+            rows = np.flatnonzero(bad.to_numpy())
+            row = int(rows[0]) + 1 if rows.size else 1
+            shown = f" ({column[row - 1]!r})" if rows.size else ""
+            raise InputError(path, f"column '{col}' is not numeric ({dtype}){shown}", row, col_index, col)
     frame = frame.select(pl.all().cast(pl.Float64))
     for col_index, col in enumerate(frame.columns, start=1):
         x = frame.get_column(col).to_numpy()
@@ -134,17 +139,18 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
             raise InputError(
                 path, f"time not strictly increasing at {time[row]}", row + 1, time_col, "time"
             )
-        dt_s = float(f"{(time[-1] - time[0]) / (time.size - 1):.12g}")
-        off = np.abs(steps - dt_s) > UNIFORM_RTOL * dt_s
+        typical = float(np.median(steps))
+        off = np.abs(steps - typical) > UNIFORM_RTOL * typical
         if off.any():
             row = int(np.flatnonzero(off)[0]) + 1
             raise InputError(
                 path,
-                f"time not uniform: step {steps[row - 1]:.9g} s, expected {dt_s:.9g} s",
+                f"time not uniform: step {steps[row - 1]:.9g} s, expected {typical:.9g} s",
                 row + 1,
                 time_col,
                 "time",
             )
+        dt_s = float(f"{(time[-1] - time[0]) / (time.size - 1):.12g}")
     else:
         dt_s = 1.0
     return ActivationLog(frame, dt_s, Path(path) if path is not None else None)
