@@ -19,10 +19,26 @@ def check_chronicles(path: Path) -> str:
     return f"{len(chronicles)} chronicle{'s' if len(chronicles) != 1 else ''}: {', '.join(chronicles.names)}"
 
 
+def check_arena(path: Path) -> str:
+    """An arena file (or a scenario.toml): TOML, schema, robot clear of walls at each start."""
+    from ddp.sim.arena import check_file
+
+    return check_file(path)
+
+
+def check_influence(path: Path) -> str:
+    """An influence matrix: cells, range [-40, 40], known behaviors (and domain actions)."""
+    from ddp.runtime.influence import check_file
+
+    return check_file(path)
+
+
 # suffix -> checker(path) returning a one-line summary or raising InputError. Other file
 # kinds (arenas, PDDL, influence matrices) register here.
 CHECKERS: dict[str, Callable[[Path], str]] = {
     ".chr": check_chronicles,
+    ".toml": check_arena,
+    ".txt": check_influence,
 }
 
 

@@ -124,3 +124,21 @@ class InfluenceMatrix:
             raise KeyError(f"operator '{schema}' not in the influence matrix")
         j = lowered.index(key)
         return np.array([self.rows.get(b, (0.0,) * len(self.operators))[j] for b in behaviors])
+
+
+def domain_actions(domain: Path) -> list[str]:
+    """Action names declared in a PDDL domain file (``(:action NAME``)."""
+    text = domain.read_text(encoding="utf-8")
+    return re.findall(r"\(:action\s+([^\s()]+)", text, flags=re.IGNORECASE)
+
+
+def check_file(path: str | Path) -> str:
+    """``ddp check``: an influence matrix, against the office behaviors and, if a
+    ``domain.pddl`` lies next to it, that domain's actions."""
+    from ddp.runtime.office_behaviors import INVENTORY
+
+    p = Path(path)
+    domain = p.with_name("domain.pddl")
+    operators = domain_actions(domain) if domain.exists() else None
+    matrix = InfluenceMatrix.load(p, behaviors=[c.__name__ for c in INVENTORY], operators=operators)
+    return f"influence matrix: {len(matrix.rows)} behaviors x {len(matrix.operators)} operators"

@@ -416,3 +416,25 @@ def load_arena(path: str | Path) -> Arena:
     except OSError as exc:
         raise InputError(p, f"cannot read arena file: {exc.strerror or exc}") from None
     return parse_arena(text, p)
+
+
+def check_file(path: str | Path) -> str:
+    """``ddp check``: an arena (or a scenario.toml with its arena and start pose)."""
+    p = Path(path)
+    if p.name == "scenario.toml":
+        from ddp.scenario import load_scenario
+        from ddp.sim.world import World
+
+        scenario = load_scenario(p)
+        arena = load_arena(scenario.arena_file)
+        World(arena, start=scenario.start)  # the robot must fit at its start pose
+        return f"scenario '{scenario.name}', arena '{arena.name}'"
+    from ddp.sim.world import World
+
+    arena = load_arena(p)
+    for start in arena.starts:
+        World(arena, start=start)
+    return (
+        f"arena '{arena.name}': {len(arena.walls)} walls, {len(arena.doors)} doors, "
+        f"{len(arena.rooms)} rooms, {len(arena.obstacles)} obstacles, {len(arena.starts)} starts"
+    )
