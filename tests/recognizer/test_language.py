@@ -81,16 +81,46 @@ BAD = {
     "two_points": (body("points a < b", "points a < b", "[a, b] hi(S)"), 3, 3, "second 'points'"),
     "unknown_key": ("signal default hi=0.8 foo=1\n", 1, 23, "unknown key 'foo'"),
     "bad_duration": ("signal default min=3q\n", 1, 20, "bad duration '3q'"),
-    "duration_without_unit": (body("points a < b", "[a, b] hi(S)", "within b - a <= 60"), 4, 19, "bad duration"),
-    "unbound_variable": (body("points a < b", "[a, b] hi(S)", "fact F(?r) at b"), 4, 3, "'?r' is not bound"),
-    "unknown_activation": (body("points a < b", "[a, b] up(S)"), 3, 10, "unknown qualitative activation 'up'"),
+    "duration_without_unit": (
+        body("points a < b", "[a, b] hi(S)", "within b - a <= 60"),
+        4,
+        19,
+        "bad duration",
+    ),
+    "unbound_variable": (
+        body("points a < b", "[a, b] hi(S)", "fact F(?r) at b"),
+        4,
+        3,
+        "'?r' is not bound",
+    ),
+    "unknown_activation": (
+        body("points a < b", "[a, b] up(S)"),
+        3,
+        10,
+        "unknown qualitative activation 'up'",
+    ),
     "unclosed": (body("points a < b", "[a, b] hi(S"), 3, 14, "expected ')'"),
     "bad_character": (body("points a < b", "[a, b] hi(S) $"), 3, 16, "unexpected character '$'"),
     "no_end": ("chronicle C\n  points a < b\n  [a, b] hi(S)\n", 3, 15, "expected"),
     "one_point": (body("points a", "[a, a] hi(S)"), 2, 11, "expected '<'"),
-    "bad_thresholds": ("signal S hi=0.2 lo=0.5\nchronicle C\n points a < b\n [a,b] hi(S)\nend\n", 1, 1, "lo < hi"),
-    "within_backwards": (body("points a < b", "[a, b] hi(S)", "within a - b <= 1s"), 4, 10, "backwards"),
-    "trigger_not_in_chronicle": (body("points a < b", "[a, b] hi(S)", "trigger rise(S)"), 4, 3, "trigger"),
+    "bad_thresholds": (
+        "signal S hi=0.2 lo=0.5\nchronicle C\n points a < b\n [a,b] hi(S)\nend\n",
+        1,
+        1,
+        "lo < hi",
+    ),
+    "within_backwards": (
+        body("points a < b", "[a, b] hi(S)", "within a - b <= 1s"),
+        4,
+        10,
+        "backwards",
+    ),
+    "trigger_not_in_chronicle": (
+        body("points a < b", "[a, b] hi(S)", "trigger rise(S)"),
+        4,
+        3,
+        "trigger",
+    ),
     "duplicate_in_file": (body("points a < b", "[a, b] hi(S)") * 2, 5, 11, "already defined"),
 }
 
@@ -135,6 +165,8 @@ def test_check_unknown_kind_exits_2(tmp_path, capsys):
 def test_check_through_a_real_process(tmp_path):
     path = tmp_path / "bad.chr"
     path.write_text(body("points a < b", "[a, c] hi(S)"))
-    proc = subprocess.run([sys.executable, "-m", "ddp", "check", str(path)], capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "ddp", "check", str(path)], capture_output=True, text=True
+    )
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{path}:3:7: undeclared point 'c'; declared: a, b"

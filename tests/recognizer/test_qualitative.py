@@ -92,5 +92,8 @@ def test_paper_gestalt_statement_on_fig3():
     p = TickParams(0.8, 0.2, 3, 3, 0.05)
     quals = {s: qualitative(s, log.values(s), p) for s in log.signals}
     items = [("rise", "GoThruDoor"), ("fall", "TurnToDoor"), ("hi", "CloseToDoor")]
-    got = {(a, c): gestalt_holds(quals, items, a * 10, c * 10) for a, c in [(20, 24), (16, 23), (16, 24), (16, 25)]}
+    got = {
+        (a, c): gestalt_holds(quals, items, a * 10, c * 10)
+        for a, c in [(20, 24), (16, 23), (16, 24), (16, 25)]
+    }
     assert got == {(20, 24): True, (16, 23): True, (16, 24): True, (16, 25): False}
