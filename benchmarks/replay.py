@@ -31,9 +31,9 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from ddp.logio import read_log, write_log  # noqa: E402
 from synthetic_log import generate  # noqa: E402
 
+from ddp.logio import read_log, write_log  # noqa: E402
 from ddp.recognizer import OnlineRecognizer, load_chronicles, recognize  # noqa: E402
 
 CHRONICLES = sorted((HERE / "chronicles").glob("*.chr"))

@@ -38,7 +38,7 @@ class _Curves:
 
     rng: np.random.Generator
     keys: dict[str, list[tuple[float, float]]] = field(default_factory=dict)
-    staged: Counter = field(default_factory=Counter)
+    events: list[tuple[str, float]] = field(default_factory=list)  # (episode, end time)
 
     def __post_init__(self) -> None:
         start = {b: LO for b in BEHAVIORS}
@@ -77,7 +77,7 @@ class _Curves:
                 self.move(wall, cur, cur + up, 0.5)
                 self.move("AvoidColl", cur + up + hold, cur + up + hold + down, LO)
                 self.move(wall, cur + up + hold, cur + up + hold + down, HI)
-                self.staged["obstacle"] += 1
+                self.events.append(("obstacle", cur + up + hold + down))
                 cur += up + hold + down + self.j(0.5, 2.0)
             elif r < 0.45:  # a spike shorter than the minimum duration
                 sig = self.rng.choice(["AvoidColl", "Wander", "TurnToDoor"])
@@ -129,7 +129,7 @@ class _Curves:
         self.move("Wander", t, t + self.j(0.5, 1.0), HI)
         if timeout:
             self.move("TimeOut", t + 1.0, t + 1.5, LO)
-        self.staged["entry_timeout" if timeout else "entry"] += 1
+        self.events.append(("entry_timeout" if timeout else "entry", t))
         return t + 1.0
 
     def near_miss_turn(self, t: float) -> float:
@@ -140,7 +140,7 @@ class _Curves:
         self.move("CloseToDoor", t, t + d, LO)
         self.move("InCorridor", t, t + d, HI)
         self.move("FollowLeftWall", t + d, t + d + 0.8, HI)
-        self.staged["near_miss_turn"] += 1
+        self.events.append(("near_miss_turn", t + d))
         return t + d + 1.0
 
     def near_miss_halfway(self, t: float) -> float:
@@ -156,7 +156,7 @@ class _Curves:
         self.move("TurnToDoor", t, t + d, LO)
         self.move("InCorridor", t, t + d, HI)
         self.move("FollowRightWall", t + d, t + d + 0.8, HI)
-        self.staged["near_miss_halfway"] += 1
+        self.events.append(("near_miss_halfway", t + d))
         return t + d + 1.0
 
     def room(self, t: float, dur: float) -> float:
@@ -165,7 +165,7 @@ class _Curves:
             m = t + dur / 2
             self.move("AvoidColl", m, m + 0.4, HI)
             self.move("AvoidColl", m + 1.2, m + 1.6, LO)
-            self.staged["obstacle"] += 1
+            self.events.append(("obstacle", m + 1.6))
         return t + dur
 
     def leave(self, t: float) -> float:
@@ -178,7 +178,7 @@ class _Curves:
         self.move("GoThruDoor", t, t + e, LO)
         self.move("InCorridor", t, t + e * 1.2, HI)
         self.move("FollowLeftWall", t + e, t + e + 0.8, HI)
-        self.staged["exit"] += 1
+        self.events.append(("exit", t + e * 1.2))
         return t + e * 1.2 + 0.5
 
 
@@ -187,7 +187,8 @@ def generate(
 ) -> tuple[pl.DataFrame, Counter]:
     """A log of ``hours`` at ``1/dt_s`` Hz and the counts of the staged episodes.
 
-    Door episodes (entry, exit, near misses) start every 20-40 s of simulated time.
+    Door episodes (entry, exit, near misses) start every 20-40 s of simulated time; the
+    counts are of the episodes complete at least one second before the log ends.
     """
     rng = np.random.default_rng(seed)
     cv = _Curves(rng)
@@ -226,4 +227,6 @@ def generate(
         x = np.interp(time_s, np.array(kt), np.array(kv))
         x += rng.normal(0.0, 0.008, n)
         cols[b] = np.clip(x, 0.0, 1.0)
-    return pl.DataFrame(cols), cv.staged
+    # Count what is complete, with time to spare for the last minimum run, inside the log.
+    staged = Counter(kind for kind, end in cv.events if end <= total - 1.0)
+    return pl.DataFrame(cols), staged
