@@ -51,7 +51,13 @@ else:  # pragma: no cover
 
 # section name -> (module, function(scenario, loop) -> list of hooks)
 SECTION_HOOKS: dict[str, tuple[str, str]] = {
-    "deliberation": ("ddp.runtime.executor", "hooks_from_scenario"),
+    "deliberation": ("ddp.runtime.deliberation", "hooks_from_scenario"),
+    "faults": ("ddp.runtime.faults", "hooks_from_scenario"),
+}
+# section name -> (module, function(scenario, arena, noise) -> (arena, noise)), before the
+# world is built (e.g. a fault closes a door or makes the odometry drift)
+SECTION_WORLD_EDITS: dict[str, tuple[str, str]] = {
+    "faults": ("ddp.runtime.faults", "edit_world"),
 }
 _SIM_SECTIONS = {"scenario", "arena", "robot", "behaviors", "recognition"}
 
@@ -216,8 +222,14 @@ def build(
     record: bool = True,
     clock: Callable[[], float] | None = None,
     on_event: Callable[[dict], None] | None = None,
+    skip_sections: Iterable[str] = (),
 ) -> Parts:
-    """Assemble world, engine, recorder, recognizer and extra hooks for one run."""
+    """Assemble world, engine, recorder, recognizer and extra hooks for one run.
+
+    ``skip_sections`` leaves out registered sections, e.g. ``("deliberation",)`` runs the
+    behaviors with the deliberative part unplugged.
+    """
+    skip_sections = set(skip_sections)
     from ddp.runtime.behavior import BehaviorDefinitionError
     from ddp.runtime.engine import Engine
     from ddp.runtime.loop import ClosedLoop, EventLog
@@ -229,6 +241,9 @@ def build(
     arena = load_arena(scenario.arena_file)
     if noise is None:
         noise = replace(Noise(), **scenario.noise)
+    for section, (module, func) in SECTION_WORLD_EDITS.items():
+        if scenario.section(section) is not None and section not in skip_sections:
+            arena, noise = getattr(importlib.import_module(module), func)(scenario, arena, noise)
     world = World(arena, seed=seed, noise=noise, start=start or scenario.start)
     factory = _import(scenario, f"{scenario.behaviors_module}:{scenario.behaviors_factory}")
     perception = None
@@ -270,7 +285,7 @@ def build(
             )
             loop.add_hook(parts.recognition)
     for section, (module, func) in SECTION_HOOKS.items():
-        if scenario.section(section) is not None:
+        if scenario.section(section) is not None and section not in skip_sections:
             make = getattr(importlib.import_module(module), func)
             for hook in make(scenario, loop):
                 loop.add_hook(hook)
@@ -419,6 +434,8 @@ def run_scenario(
     """Run a scenario headless and return its recorded outcome.
 
     Overrides: ``noise`` (a :class:`ddp.sim.robot.Noise`), ``start`` (start pose name),
+    ``faults`` (``{"door_closed": "doorb"}``, see ``ddp.runtime.faults``), ``skip_sections``
+    (``("deliberation",)``: the behaviors alone),
     ``hooks`` (extra loop hooks), ``recognize`` (bool), ``progress`` (callable(tick, n)),
     ``on_event`` (callable(event)).
     """
@@ -426,6 +443,9 @@ def run_scenario(
     secs = float(seconds if seconds is not None else scenario.seconds)
     run_dir = Path(out) if out is not None else default_run_dir(scenario, seed)
     progress = overrides.pop("progress", None)
+    faults = overrides.pop("faults", None)  # {name: value}, as in a [faults] section
+    if faults:
+        scenario.data["faults"] = {**scenario.data.get("faults", {}), **faults}
     parts = build(scenario, seed, run_dir, **overrides)
     result = parts.loop.run(secs, progress=progress)
     write_run_json(parts, seed, result)
@@ -441,6 +461,7 @@ def write_run_json(parts: Parts, seed: int, result: Any) -> dict:
         "recognized": [e.get("fact") for e in facts if e.get("event") == "recognized"],
         "final_region": parts.world.truth().region,
         "warnings": parts.warnings,
+        **parts.loop.state.extras.get("summary", {}),  # e.g. the deliberation's goal status
     }
     meta = {
         "scenario": parts.scenario.name,

@@ -42,6 +42,20 @@ def _plot_activations(frame, path: Path, title: str, recognition=None) -> None: 
 @click.option("--gif", is_flag=True, help="Also write an animated trajectory.gif.")
 @click.option("--json", "as_json", is_flag=True, help="Print run.json to stdout.")
 @click.option("--quiet", is_flag=True, help="No progress bar, no event lines.")
+@click.option(
+    "--fault",
+    "faults",
+    multiple=True,
+    metavar="NAME[=VALUE]",
+    help="Switch on a fault (repeatable): door_closed[=DOOR], door_blocked[=DOOR], "
+    "odometry_drift[=FACTOR], new_goal=ATOM@SECONDS, assert_fact=ATOM@SECONDS.",
+)
+@click.option(
+    "--no-deliberation", is_flag=True, help="Unplug the deliberative part: behaviors only."
+)
+@click.option(
+    "--shell", "open_shell", is_flag=True, help="Open the belief-base shell when the run ends."
+)
 def run(
     scenario: Path,
     seconds: float | None,
@@ -51,16 +65,26 @@ def run(
     gif: bool,
     as_json: bool,
     quiet: bool,
+    faults: tuple[str, ...],
+    no_deliberation: bool,
+    open_shell: bool,
 ) -> int:
     """Run SCENARIO (a folder with scenario.toml) and write its run directory.
 
     Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
-    --no-plots) activations.png and trajectory.png. Events (recognitions, plans) are
-    printed to stderr as they happen.
+    --no-plots) activations.png and trajectory.png, and plan.jsonl for a scenario with
+    [deliberation]. Events (plans, operators, recognitions, belief changes) are printed
+    to stdout as they happen, one line each (JSON lines with --json, run.json last).
+    With [deliberation] the exit status is 0 when the mission's goal was reached, 1 when
+    not. --shell opens the belief-base shell on the final in-memory state (also after
+    Ctrl-C).
     """
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from ddp.cli._events import describe_event
+    from ddp.errors import InputError
+    from ddp.runtime.faults import parse_cli_fault
     from ddp.scenario import build, default_run_dir, load_scenario, write_run_json
 
     console = Console(stderr=True)
@@ -68,14 +92,21 @@ def run(
     seed_ = sc.seed if seed is None else seed
     secs = sc.seconds if seconds is None else seconds
     run_dir = out if out is not None else default_run_dir(sc, seed_)
+    for text in faults:
+        try:
+            name, value = parse_cli_fault(text)
+        except ValueError as exc:
+            raise InputError("--fault", str(exc)) from None
+        sc.data["faults"] = {**sc.data.get("faults", {}), name: value}
 
     def on_event(event: dict) -> None:
-        if quiet:
-            return
-        what = event.get("fact") or event.get("action") or event.get("message") or ""
-        console.print(f"[dim]{event.get('time', 0.0):7.2f}s[/dim] {event.get('event', '?')} {what}")
+        if as_json:
+            click.echo(json.dumps(event))
+        elif not quiet:
+            click.echo(describe_event(event))
 
-    parts = build(sc, seed_, run_dir, on_event=on_event)
+    skip = ("deliberation", "faults") if no_deliberation else ()
+    parts = build(sc, seed_, run_dir, on_event=on_event, skip_sections=skip)
     for warning in parts.warnings:
         console.print(f"[yellow]warning:[/yellow] {warning}")
     show = not quiet and sys.stderr.isatty()
@@ -111,12 +142,47 @@ def run(
         if gif:
             animate(parts.world.arena, truth, run_dir / "trajectory.gif")
     if as_json:
-        click.echo(json.dumps(meta, indent=2))
+        click.echo(json.dumps(meta))
     elif not quiet:
         s = meta["summary"]
         console.print(
             f"{result.status}: {result.time_s:.1f} s simulated, final region "
             f"{s['final_region']}, recognized: {', '.join(s['recognized']) or 'nothing'}"
         )
+        goal = s.get("goal_status")
+        if goal is not None:
+            console.print(
+                f"goal {', '.join(s.get('goal', []))}: {goal} ({s.get('goal_reason', '')})"
+            )
         console.print(f"run directory: {run_dir}")
-    return 130 if result.status == "interrupted" else 0
+    if open_shell:
+        _shell(parts, run_dir)
+    if result.status == "interrupted":
+        return 130
+    goal_status = meta["summary"].get("goal_status")
+    return 0 if goal_status in (None, "reached") else 1
+
+
+def _shell(parts, run_dir: Path) -> None:  # noqa: ANN001
+    """The belief-base shell on the run's in-memory state (or rebuilt from facts.jsonl)."""
+    from ddp.beliefbase.shell import Shell
+
+    delib = parts.loop.state.extras.get("deliberation")
+    if delib is not None:
+        core = Shell(delib.belief_base, delib)
+    else:
+        from ddp.beliefbase.runlog import load_run
+
+        run = load_run(run_dir)
+        core = Shell(run.belief_base, run.plans)
+    if sys.stdin.isatty() and sys.stdout.isatty():
+        from ddp.cli.shell import _interactive
+
+        _interactive(core)
+        return
+    for line in sys.stdin:
+        answer = core.execute(line)
+        if answer:
+            click.echo(answer)
+        if core.done:
+            break

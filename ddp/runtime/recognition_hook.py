@@ -44,6 +44,8 @@ class RecognitionHook:
         self.dt_s = dt_s
         self._index: np.ndarray | None = None
         self.occurrences: list[Any] = []
+        # callables(occurrence, state), e.g. the belief base taking it as a hypothesis
+        self.listeners: list[Any] = []
 
     def on_start(self, state: Any) -> None:
         names = state.behavior_names
@@ -64,3 +66,5 @@ class RecognitionHook:
             if occ.reported_tick is not None:
                 event["time"] = occ.reported_tick * self.dt_s
             state.emit(event)
+            for listen in self.listeners:
+                listen(occ, state)

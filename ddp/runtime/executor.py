@@ -1,0 +1,368 @@
+"""Plan-as-advice execution (paper Sec. 5): the current operator biases behaviors, nothing more.
+
+The executor holds a plan (ground operators) and picks the operator to execute now from
+the belief base. Its influence column ``I_{b,op}`` goes to the engine
+(``engine.set_influence``), which adds ``OCT_b = |I_b,op| (sign⁺(I_b,op) − α_b)`` to every
+behavior's activation dynamics; the executor never touches an actuator. The rules:
+
+- **done**: an operator is finished when its effects hold in the belief base;
+- **current**: after the plan step last finished (or skipped), the latest step from which
+  the rest of the plan runs from the current beliefs and reaches the goal (a triangle-table
+  reading: steps before it are **skipped**, they are not needed any more — opportunism);
+  once current, an operator stays current while it runs, even when its own preconditions
+  stop holding (going through a door ends being at it);
+- **symbolic** operators (a zero influence column, e.g. ``deliver``) are carried out by
+  asserting their effects once their preconditions hold (source ``executor``);
+- **replan** on a time-out of the current operator (per schema, simulated seconds), when
+  the plan is done but the goal is not, when a goal is added, and on a serious change:
+  the rest of the plan, run forward from the beliefs, no longer reaches the goal.
+
+Nothing here runs every tick except a time comparison: the choice is recomputed only
+when the belief base changed (``notify``) or a time-out fires. Planning is synchronous
+(simulation time stands still); its wall time is logged. Every decision is an event
+(``plan.jsonl``: time, event, reason, ...), handed to ``log`` as it happens.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from ddp.beliefbase.atoms import Atom
+from ddp.runtime.operators import GroundOperator, project
+
+PLAN, OPERATOR, SKIP, DONE, REPLAN = "plan", "operator", "skip", "done", "replan"
+GOAL_REACHED, GOAL_UNREACHABLE = "goal_reached", "goal_unreachable"
+
+DEFAULT_TIMEOUTS_S = {"go-to-door": 90.0, "go-in-rm": 45.0, "leave-rm": 60.0}
+DEFAULT_TIMEOUT_S = 30.0
+
+
+@dataclass(frozen=True)
+class Planned:
+    """What a planner call returned: ``actions`` as ground operators when solved."""
+
+    status: str
+    steps: list[GroundOperator]
+    planner: str
+    seconds: float
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+
+class Beliefs(Protocol):
+    """The part of the belief base the executor uses."""
+
+    def atoms(self) -> list[Atom]: ...
+
+    def assert_external(self, atom: Atom, time_s: float, source: Any = None) -> list: ...
+
+    def retract(self, atom: Atom, time_s: float, reason: str = "retracted") -> list: ...
+
+
+PlanFn = Callable[[set[Atom], list[Atom]], Planned]
+
+
+@dataclass
+class ExecutorConfig:
+    timeouts_s: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_TIMEOUTS_S))
+    default_timeout_s: float = DEFAULT_TIMEOUT_S
+    # on a time-out of a schema, believe these atoms (``?name`` = the operator's parameter)
+    timeout_beliefs: Mapping[str, Sequence[str]] = field(default_factory=dict)
+    max_replans: int = 12
+
+    def timeout_for(self, schema: str) -> float:
+        return float(self.timeouts_s.get(schema, self.default_timeout_s))
+
+
+class Executor:
+    """Chooses the current operator of a plan from the beliefs; see the module docstring.
+
+    ``plan_fn(believed, goals)`` plans (synchronously); ``influence(schema)`` is the
+    operator's column aligned with the engine's behaviors; ``set_influence`` passes it on
+    (None when no operator runs); ``log(event)`` receives each plan.jsonl object.
+    """
+
+    def __init__(
+        self,
+        beliefs: Beliefs,
+        plan_fn: PlanFn,
+        goals: Iterable[Atom | str],
+        influence: Callable[[str], np.ndarray | None],
+        set_influence: Callable[[np.ndarray | None], None],
+        log: Callable[[dict], None],
+        config: ExecutorConfig | None = None,
+        parameters: Callable[[str], Sequence[str]] | None = None,
+        source: Any = None,
+    ) -> None:
+        self.beliefs = beliefs
+        self.plan_fn = plan_fn
+        self.goals: list[Atom] = [Atom.parse(g) for g in goals]
+        self.influence = influence
+        self.set_influence = set_influence
+        self.log = log
+        self.config = config or ExecutorConfig()
+        self.parameters = parameters
+        self.source = source
+        self.steps: list[GroundOperator] = []
+        self.index = 0  # first step not yet finished or skipped
+        self.current: int | None = None
+        self.since_s = 0.0
+        self.status = "idle"  # idle | running | reached | unreachable
+        self.reason = ""
+        self.replans = 0
+        self.plan_seconds: list[float] = []
+        self._dirty = True
+        self._pending: list[str] = []  # replan reasons waiting for the next step
+        self._asserting = False
+
+    # -- inputs --------------------------------------------------------------------------
+    def notify(self) -> None:
+        """The belief base changed: recompute the current operator at the next step."""
+        if not self._asserting:
+            self._dirty = True
+
+    def add_goal(self, goal: Atom | str, time_s: float) -> None:
+        """A new goal (e.g. from outside): replan at the next step."""
+        atom = Atom.parse(goal)
+        if atom not in self.goals:
+            self.goals.append(atom)
+        self._pending.append(f"new goal {atom}")
+        if self.status in ("reached", "unreachable"):
+            self.status = "running"
+        self._dirty = True
+
+    # -- the step ------------------------------------------------------------------------
+    def step(self, time_s: float) -> None:
+        """Called every tick: cheap unless the beliefs changed or a time-out fired."""
+        if self.status in ("reached", "unreachable"):
+            return
+        if self.current is not None and not self._dirty and not self._pending:
+            op = self.steps[self.current]
+            if time_s - self.since_s <= self.config.timeout_for(op.schema):
+                return
+            self._timeout(op, time_s)
+        elif not self._dirty and not self._pending:
+            return
+        self._dirty = False
+        for _ in range(len(self.steps) + self.config.max_replans + 4):
+            if not self._decide(time_s):
+                break
+
+    def _decide(self, time_s: float) -> bool:
+        """One decision; True when something changed that needs another look."""
+        believed = set(self.beliefs.atoms())
+        if self._pending:
+            reason = "; ".join(self._pending)
+            self._pending.clear()
+            return self._replan(time_s, reason, believed, first=not self.steps)
+        if self._goal_holds(believed):
+            self._stop_operator(time_s, believed, finished=True)
+            self.status = "reached"
+            self.reason = "goal holds: " + ", ".join(map(str, self.goals))
+            self.log({"time": time_s, "event": GOAL_REACHED, "reason": self.reason})
+            return False
+        if not self.steps:
+            return self._replan(time_s, "initial plan", believed, first=True)
+        # the current operator done?
+        if self.current is not None:
+            op = self.steps[self.current]
+            if op.effects_hold(believed):
+                self._stop_operator(time_s, believed, finished=True)
+                return True
+        # opportunism: a later step from which the rest runs
+        start = self.index if self.current is None else self.current + 1
+        jump = self._latest_runnable(start, believed)
+        if jump is not None:
+            if self.current is not None:  # its main effects came about: done, not skipped
+                achieved = self.steps[self.current].add <= believed
+                self._stop_operator(time_s, believed, finished=achieved)
+            for k in range(self.index, jump):
+                self._skip(time_s, self.steps[k], believed, jump)
+            self.index = jump
+            return self._start(time_s, jump, believed)
+        if self.current is not None:
+            op = self.steps[self.current]
+            rest = self._reaches_goal(self.steps[self.current + 1 :], op.apply(believed))
+            if rest is not None:
+                return self._replan(time_s, f"serious change: {rest}", believed)
+            return False
+        if self.index >= len(self.steps):
+            missing = [str(g) for g in self.goals if g not in believed]
+            return self._replan(
+                time_s, f"plan done but goal not reached: {', '.join(missing)}", believed
+            )
+        step = self.steps[self.index]
+        why = self._reaches_goal(self.steps[self.index :], believed)
+        return self._replan(time_s, f"serious change: {why or step.name + ' cannot run'}", believed)
+
+    # -- helpers -------------------------------------------------------------------------
+    def _goal_holds(self, believed: set[Atom]) -> bool:
+        return all(g in believed for g in self.goals)
+
+    def _reaches_goal(self, steps: Sequence[GroundOperator], state: set[Atom]) -> str | None:
+        """None if ``steps`` run from ``state`` and reach the goal, else why not."""
+        broken = project(steps, state)
+        if broken is not None:
+            i, missing = broken
+            return f"{steps[i].name} needs {', '.join(missing)}"
+        for s in steps:
+            state = s.apply(state)
+        missing = [str(g) for g in self.goals if g not in state]
+        return f"the plan no longer reaches {', '.join(missing)}" if missing else None
+
+    def _latest_runnable(self, start: int, believed: set[Atom]) -> int | None:
+        for j in range(len(self.steps) - 1, start - 1, -1):
+            if self._reaches_goal(self.steps[j:], believed) is None:
+                return j
+        return None
+
+    def _start(self, time_s: float, k: int, believed: set[Atom]) -> bool:
+        op = self.steps[k]
+        self.current, self.since_s = k, time_s
+        column = self.influence(op.schema)
+        symbolic = column is None or not np.any(column)
+        self.set_influence(None if symbolic else column)
+        holds = ", ".join(sorted(map(str, op.pre_pos))) or "no preconditions"
+        self.log(
+            {
+                "time": time_s,
+                "event": OPERATOR,
+                "operator": op.name,
+                "action": op.text,
+                "reason": f"preconditions hold: {holds}",
+                "symbolic": symbolic,
+                "timeout_s": self.config.timeout_for(op.schema),
+            }
+        )
+        if symbolic:
+            self._carry_out(op, time_s)
+            return True
+        return False
+
+    def _carry_out(self, op: GroundOperator, time_s: float) -> None:
+        """A symbolic operator: believe its effects (the executor is their source)."""
+        from ddp.beliefbase.records import Source
+
+        source = Source("executor", {"operator": op.name})
+        self._asserting = True
+        try:
+            for atom in sorted(op.add):
+                self.beliefs.assert_external(atom, time_s, source)
+            for atom in sorted(op.delete):
+                self.beliefs.retract(atom, time_s, f"effect of {op.name}")
+        finally:
+            self._asserting = False
+
+    def _stop_operator(self, time_s: float, believed: set[Atom], finished: bool) -> None:
+        if self.current is None:
+            return
+        op = self.steps[self.current]
+        if finished:
+            effects = [str(a) for a in sorted(op.add)]
+            effects += [f"not {a}" for a in sorted(op.delete) if a not in believed]
+            self.log(
+                {
+                    "time": time_s,
+                    "event": DONE,
+                    "operator": op.name,
+                    "reason": "effects hold: " + (", ".join(effects) or "none"),
+                    "seconds": round(time_s - self.since_s, 6),
+                }
+            )
+            self.index = self.current + 1
+        self.current = None
+        self.set_influence(None)
+
+    def _skip(self, time_s: float, op: GroundOperator, believed: set[Atom], jump: int) -> None:
+        held = [str(a) for a in sorted(op.add) if a in believed]
+        why = f"effects already hold: {', '.join(held)}" if held else "not needed"
+        self.log(
+            {
+                "time": time_s,
+                "event": SKIP,
+                "operator": op.name,
+                "reason": f"{why}; the plan runs on from {self.steps[jump].name}",
+            }
+        )
+
+    def _timeout(self, op: GroundOperator, time_s: float) -> None:
+        limit = self.config.timeout_for(op.schema)
+        reason = f"time-out: {op.name} ran {time_s - self.since_s:.1f} s (limit {limit:g} s)"
+        self._stop_operator(time_s, set(), finished=False)
+        self._believe_failure(op, time_s)
+        self._pending.append(reason)
+
+    def _believe_failure(self, op: GroundOperator, time_s: float) -> None:
+        templates = self.config.timeout_beliefs.get(op.schema, ())
+        if not templates:
+            return
+        from ddp.beliefbase.records import Source
+
+        names = list(self.parameters(op.schema)) if self.parameters else []
+        binding = {f"?{n}": a for n, a in zip(names, op.args, strict=False)}
+        source = Source("executor", {"operator": op.name, "why": "time-out"})
+        for template in templates:
+            text = template
+            for key in sorted(binding, key=len, reverse=True):
+                text = text.replace(key, binding[key])
+            self.beliefs.assert_external(Atom.parse(text), time_s, source)
+
+    def _replan(self, time_s: float, reason: str, believed: set[Atom], first: bool = False) -> bool:
+        self._stop_operator(time_s, believed, finished=False)
+        if not first:
+            self.replans += 1
+            self.log({"time": time_s, "event": REPLAN, "reason": reason})
+            if self.replans > self.config.max_replans:
+                return self._unreachable(
+                    time_s, f"gave up after {self.config.max_replans} replans ({reason})"
+                )
+        result = self.plan_fn(believed, list(self.goals))
+        self.plan_seconds.append(result.seconds)
+        event = {
+            "time": time_s,
+            "event": PLAN,
+            "reason": reason if not first else "initial plan",
+            "status": result.status,
+            "plan": [s.name for s in result.steps],
+            "goal": [str(g) for g in self.goals],
+            "planner": result.planner,
+            "seconds": round(result.seconds, 6),
+        }
+        if result.message:
+            event["message"] = result.message
+        self.log(event)
+        if not result.solved:
+            return self._unreachable(
+                time_s, f"{result.planner}: {result.status}: {result.message or 'no plan'}"
+            )
+        self.steps, self.index, self.current = list(result.steps), 0, None
+        self.status = "running"
+        return True
+
+    def _unreachable(self, time_s: float, reason: str) -> bool:
+        self.steps, self.index, self.current = [], 0, None
+        self.set_influence(None)
+        self.status = "unreachable"
+        self.reason = reason
+        self.log({"time": time_s, "event": GOAL_UNREACHABLE, "reason": reason})
+        return False
+
+    # -- for the shell and reports ---------------------------------------------------------
+    def plan_names(self) -> list[str]:
+        marks = []
+        for k, s in enumerate(self.steps):
+            tag = "  <- current" if k == self.current else ""
+            done = "done " if k < self.index else ""
+            marks.append(f"{done}{s.name}{tag}")
+        return marks
+
+    @property
+    def operator(self) -> GroundOperator | None:
+        return self.steps[self.current] if self.current is not None else None

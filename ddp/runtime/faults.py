@@ -1,0 +1,159 @@
+"""Faults a scenario can switch on (``[faults]`` in scenario.toml, ``ddp run --fault``).
+
+```toml
+[faults]
+door_closed = "doorb"              # a leaf closes the door (true: the goal room's door)
+door_blocked = "doorb"             # a box stands in the doorway (true: the goal room's door)
+odometry_drift = 5.0               # odometry noise x5 (dead reckoning drifts faster)
+new_goal = "Delivered(letter2)@15" # a goal asserted from outside at 15 s (or {at, goal})
+assert_fact = "Delivered(letter1)@10"  # an external fact at 10 s (or {at, fact})
+```
+
+Door faults and drift change the world before it is built (``edit_world``); timed goals
+and facts are a loop hook (``hooks_from_scenario``) talking to the deliberation hook.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any
+
+from ddp.errors import InputError
+
+FAULTS = ("door_closed", "door_blocked", "odometry_drift", "new_goal", "assert_fact")
+DEFAULT_DRIFT = 5.0
+BOX_RADIUS_M = 0.3
+
+
+def _fail(scenario: Any, key: str | None, message: str) -> InputError:
+    line, col = scenario.key_location("faults", key)
+    return InputError(scenario.path, message, line, col)
+
+
+def faults_of(scenario: Any) -> dict[str, Any]:
+    data = scenario.section("faults") or {}
+    for key in data:
+        if key not in FAULTS:
+            raise _fail(scenario, key, f"unknown fault '{key}' (known: {', '.join(FAULTS)})")
+    return data
+
+
+def parse_cli_fault(text: str) -> tuple[str, Any]:
+    """``door_closed``, ``door_closed=doorc``, ``odometry_drift=8``, ``new_goal=Delivered(letter2)@15``."""
+    name, _, value = text.partition("=")
+    name = name.strip().replace("-", "_")
+    if name not in FAULTS:
+        raise ValueError(f"unknown fault '{name}' (known: {', '.join(FAULTS)})")
+    if not value:
+        return name, True
+    try:
+        return name, float(value)
+    except ValueError:
+        return name, value.strip()
+
+
+def goal_doors(scenario: Any) -> list[str]:
+    """The doors of the rooms the mission's goal is about (``Delivered(l)`` → l's destination)."""
+    from ddp.beliefbase.atoms import Atom
+    from ddp.planning import goal_atoms, initial_atoms, read_problem
+
+    delib = scenario.section("deliberation") or {}
+    if "domain" not in delib or "problem" not in delib:
+        return []
+    problem = read_problem(scenario.folder / delib["domain"], scenario.folder / delib["problem"])
+    init = initial_atoms(problem)
+    goals = delib.get("goal") or [str(Atom.from_pddl(g)) for g in goal_atoms(problem)]
+    if isinstance(goals, str):
+        goals = [goals]
+    rooms = {str(o) for o in problem.all_objects if str(o.type) == "room"}
+    wanted: list[str] = []
+    for text in goals:
+        for arg in Atom.parse(text).args:
+            if arg in rooms:
+                wanted.append(arg)
+            wanted += [a.args[1] for a in init if a.predicate == "Destination" and a.args[0] == arg]
+    return [a.args[0] for r in wanted for a in init if a.predicate == "DoorOf" and a.args[1] == r]
+
+
+def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
+    """Apply the faults that change the arena or the robot before the world is built."""
+    from ddp.sim.arena import Obstacle
+
+    data = faults_of(scenario)
+    for key in ("door_closed", "door_blocked"):
+        if key not in data or data[key] is False:
+            continue
+        names = goal_doors(scenario) if data[key] is True else [str(data[key])]
+        known = {d.name for d in arena.doors}
+        if not names or any(n not in known for n in names):
+            raise _fail(
+                scenario,
+                key,
+                f"{key}: no such door {data[key]!r} (doors: {', '.join(sorted(known))})",
+            )
+        doors, obstacles = [], list(arena.obstacles)
+        for door in arena.doors:
+            if door.name in names and key == "door_closed":
+                door = replace(door, closed=True)
+            elif door.name in names:
+                x, y = door.center_world
+                obstacles.append(Obstacle((x, y), BOX_RADIUS_M, f"box-in-{door.name}"))
+            doors.append(door)
+        arena = replace(arena, doors=tuple(doors), obstacles=tuple(obstacles))
+    if data.get("odometry_drift") not in (None, False):
+        factor = DEFAULT_DRIFT if data["odometry_drift"] is True else data["odometry_drift"]
+        if not isinstance(factor, int | float) or not math.isfinite(factor) or factor < 0:
+            raise _fail(scenario, "odometry_drift", "odometry_drift must be a factor >= 0")
+        noise = replace(
+            noise,
+            odom_dist_frac=noise.odom_dist_frac * factor,
+            odom_turn_rad_per_m=noise.odom_turn_rad_per_m * factor,
+            odom_turn_frac=noise.odom_turn_frac * factor,
+        )
+    return arena, noise
+
+
+def _timed(scenario: Any, key: str, field: str) -> tuple[float, str] | None:
+    value = faults_of(scenario).get(key)
+    if value in (None, False):
+        return None
+    if isinstance(value, str) and "@" in value:
+        what, _, at = value.rpartition("@")
+        try:
+            return float(at), what.strip()
+        except ValueError:
+            pass
+    if isinstance(value, dict) and field in value:
+        return float(value.get("at", 0.0)), str(value[field])
+    raise _fail(scenario, key, f'{key} must be "ATOM@SECONDS" or {{ at = S, {field} = "ATOM" }}')
+
+
+class TimedFaults:
+    """A hook: at the given simulated times, add a goal or assert a fact from outside."""
+
+    def __init__(self, new_goal: tuple[float, str] | None, fact: tuple[float, str] | None) -> None:
+        self.new_goal = new_goal
+        self.fact = fact
+
+    def on_tick(self, tick: int, time_s: float, state: Any) -> None:
+        delib = state.extras.get("deliberation")
+        if delib is None:
+            return
+        from ddp.beliefbase.records import Source
+
+        if self.new_goal is not None and time_s >= self.new_goal[0]:
+            goal = self.new_goal[1]
+            self.new_goal = None
+            delib.executor.add_goal(goal, time_s)
+        if self.fact is not None and time_s >= self.fact[0]:
+            fact = self.fact[1]
+            self.fact = None
+            delib.assert_external(fact, time_s, Source.external("fault"))
+
+
+def hooks_from_scenario(scenario: Any, loop: Any) -> list[Any]:
+    """The ``[faults]`` hook factory (registered in ``ddp.scenario.SECTION_HOOKS``)."""
+    new_goal = _timed(scenario, "new_goal", "goal")
+    fact = _timed(scenario, "assert_fact", "fact")
+    return [TimedFaults(new_goal, fact)] if new_goal or fact else []

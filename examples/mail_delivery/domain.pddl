@@ -1,0 +1,58 @@
+; The mail-delivery mission's domain: the office domain (domains/pddl/office) plus
+; (blocked ?d): a door found impassable, believed after go-in-rm timed out at it.
+; go-in-rm names the door it goes through so that a blocked door rules it out.
+;
+; Office mail delivery for a robot whose actions are executed by biasing behaviors
+; (plan-as-advice). Rooms open on one corridor through one door each.
+;   in-corridor        the robot is in the corridor
+;   close-to ?r        the robot is in the corridor, close to the door of room ?r
+;   at ?d              the robot is at door ?d (from localization; implies close-to)
+;   in-room ?r         the robot is inside room ?r
+;   door-of ?d ?r      door ?d leads to room ?r (static)
+;   letter-at ?l ?r    letter ?l lies in room ?r
+;   carrying ?l        the robot carries letter ?l
+;   destination ?l ?r  letter ?l is addressed to room ?r (static)
+;   delivered ?l       letter ?l has been handed over in its destination room
+;   blocked ?d         door ?d cannot be passed (closed, obstructed)
+(define (domain office-mission)
+  (:requirements :strips :typing :negative-preconditions)
+  (:types room door letter)
+  (:predicates
+    (in-corridor)
+    (close-to ?r - room)
+    (at ?d - door)
+    (in-room ?r - room)
+    (door-of ?d - door ?r - room)
+    (letter-at ?l - letter ?r - room)
+    (carrying ?l - letter)
+    (destination ?l - letter ?r - room)
+    (delivered ?l - letter)
+    (blocked ?d - door))
+
+  ; Move along the corridor to the door of room ?r.
+  (:action go-to-door
+    :parameters (?r - room)
+    :precondition (in-corridor)
+    :effect (close-to ?r))
+
+  ; Turn to door ?d of room ?r, pass it and enter the room.
+  (:action go-in-rm
+    :parameters (?r - room ?d - door)
+    :precondition (and (close-to ?r) (in-corridor) (door-of ?d ?r) (not (blocked ?d)))
+    :effect (and (in-room ?r) (not (in-corridor)) (not (close-to ?r))))
+
+  ; Find the door of room ?r from inside and leave into the corridor.
+  (:action leave-rm
+    :parameters (?r - room)
+    :precondition (in-room ?r)
+    :effect (and (in-corridor) (close-to ?r) (not (in-room ?r))))
+
+  (:action pick-up
+    :parameters (?l - letter ?r - room)
+    :precondition (and (in-room ?r) (letter-at ?l ?r))
+    :effect (and (carrying ?l) (not (letter-at ?l ?r))))
+
+  (:action deliver
+    :parameters (?l - letter ?r - room)
+    :precondition (and (in-room ?r) (carrying ?l) (destination ?l ?r))
+    :effect (and (delivered ?l) (letter-at ?l ?r) (not (carrying ?l)))))
