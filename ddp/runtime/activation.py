@@ -39,8 +39,9 @@ def activation_rate(
     influence: np.ndarray | None = None,
 ) -> np.ndarray:
     """dα/dt for all behaviors at once."""
-    bist = dynamics.k_bistable * alpha * (1.0 - alpha) * (alpha - dynamics.beta) / (1.0 + on + off)
-    rate = timescale * (on * (1.0 - alpha) - off * alpha + bist)
+    total = on + off
+    bist = (dynamics.k_bistable * alpha * (1.0 - alpha)) * (alpha - dynamics.beta) / (1.0 + total)
+    rate = timescale * (on - total * alpha + bist)  # on (1 - α) - off α = on - (on + off) α
     if influence is not None:
         rate = rate + oct_term(alpha, influence)
     return rate
@@ -53,4 +54,6 @@ def oct_term(alpha: np.ndarray, influence: np.ndarray) -> np.ndarray:
 
 def euler_step(alpha: np.ndarray, rate: np.ndarray, dt_s: float) -> np.ndarray:
     """One explicit Euler step, clipped to [0, 1]."""
-    return np.clip(alpha + dt_s * rate, 0.0, 1.0)
+    out = alpha + dt_s * rate
+    np.minimum(out, 1.0, out=out)
+    return np.maximum(out, 0.0, out=out)

@@ -97,8 +97,8 @@ class Engine:
         self.activations = np.array([b.initial for b in self.behaviors], dtype=float)
         self.on = np.zeros(len(self.behaviors))
         self.off = np.zeros(len(self.behaviors))
-        self.targets = np.zeros((len(self.llbs), 2))
-        self.reference = np.zeros(2)  # RobotDirection (rad), RobotVelocity (m/s)
+        self.targets: list[tuple[float, float]] = [(0.0, 0.0)] * len(self.llbs)
+        self.reference = (0.0, 0.0)  # RobotDirection (rad), RobotVelocity (m/s), eq. 5
         self.influence: np.ndarray | None = None
         self.percepts: Any = None
         self._checked = False
@@ -130,20 +130,19 @@ class Engine:
         self.percepts = p
         names = self.behavior_names
         a = dict(zip(names, self.activations.tolist(), strict=True))
-        on, off, tg = self.on, self.off, self.targets
         if not self._checked:
             self._check_reads(p, a)
-        for i, (f_on, f_off) in enumerate(zip(self._on_fns, self._off_fns, strict=True)):
-            on[i] = f_on(p, a)
-            off[i] = f_off(p, a)
-        for j, f_t in enumerate(self._target_fns):
-            tg[j] = f_t(p, a)
+        self.on = on = np.array([f(p, a) for f in self._on_fns])
+        self.off = off = np.array([f(p, a) for f in self._off_fns])
+        targets = [f(p, a) for f in self._target_fns]
         rate = activation_rate(
             self.activations, on, off, self.timescale, self.dynamics, self.influence
         )
-        self.activations = euler_step(self.activations, rate, self.dt_s)
-        self.reference = mix(self.activations[self.llb_index], tg, self.epsilon)
-        return self.motor.command(float(self.reference[0]), float(self.reference[1]))
+        self.activations = alpha = euler_step(self.activations, rate, self.dt_s)
+        direction, velocity = mix(alpha[self.llb_index].tolist(), targets, self.epsilon)
+        self.targets = targets
+        self.reference = (direction, velocity)
+        return self.motor.command(direction, velocity)
 
     def _check_reads(self, p: Any, a: dict[str, float]) -> None:
         for b in self.behaviors:

@@ -8,19 +8,22 @@ negligible (ε = 1e-3 against activations of order 1).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-
-import numpy as np
 
 from ddp.sim.world import Command
 
 STOP_EPSILON = 1e-3
 
 
-def mix(alpha: np.ndarray, targets: np.ndarray, epsilon: float = STOP_EPSILON) -> np.ndarray:
-    """Blend LLB targets (rows: behaviors, columns: references) by activation."""
-    total = float(alpha.sum()) + epsilon
-    return (alpha @ targets) / total
+def mix(
+    alpha: Sequence[float], targets: Sequence[Sequence[float]], epsilon: float = STOP_EPSILON
+) -> tuple[float, float]:
+    """Blend LLB targets (direction, velocity) by activation; plain floats (a handful of LLBs)."""
+    total = float(sum(alpha)) + epsilon
+    direction = sum(a * t[0] for a, t in zip(alpha, targets, strict=True)) / total
+    velocity = sum(a * t[1] for a, t in zip(alpha, targets, strict=True)) / total
+    return (float(direction), float(velocity))
 
 
 @dataclass(frozen=True)

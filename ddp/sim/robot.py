@@ -24,7 +24,7 @@ class RobotSpec:
     laser_fov_deg: float = 180.0
     laser_range_m: float = 4.0
     laser_x_m: float = 0.18
-    laser_hz: float = 20.0
+    laser_hz: float = 10.0
     # infrared side sensors: left front, left rear, right front, right rear
     ir_range_m: float = 0.8
     ir_x_m: float = 0.17

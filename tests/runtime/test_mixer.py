@@ -28,7 +28,7 @@ def test_single_active_behavior_gets_full_control():
 def test_all_activations_near_zero_means_stop():
     targets = np.array([[1.0, 0.9], [-1.0, 0.9]])
     r = mix(np.zeros(2), targets)
-    assert r.tolist() == [0.0, 0.0]
+    assert list(r) == [0.0, 0.0]
     tiny = mix(np.array([STOP_EPSILON / 100, 0.0]), targets)
     assert abs(tiny[1]) < 0.01 * 0.9  # a trace of activation barely moves the robot
 
