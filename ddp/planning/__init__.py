@@ -24,6 +24,7 @@ _LAZY = {
     "PlanResult": "ddp.planning.result",
     "read_problem": "ddp.planning.pddl_files",
     "read_domain": "ddp.planning.pddl_files",
+    "check_pddl": "ddp.planning.pddl_files",
     "with_initial_state": "ddp.planning.state",
     "goal_atoms": "ddp.planning.state",
     "initial_atoms": "ddp.planning.state",
@@ -32,7 +33,7 @@ _LAZY = {
 
 if TYPE_CHECKING:
     from ddp.planning.office_problems import office_problem  # noqa: F401
-    from ddp.planning.pddl_files import read_domain, read_problem  # noqa: F401
+    from ddp.planning.pddl_files import check_pddl, read_domain, read_problem  # noqa: F401
     from ddp.planning.planners import (  # noqa: F401
         DEFAULT_PLANNER,
         UnknownPlanner,

@@ -110,3 +110,37 @@ def _find_word(path: Path, word: str) -> tuple[int, int]:
         if match:
             return number, match.start() + 1
     return 1, 1
+
+
+def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
+    """Validate a PDDL domain or problem file; a one-line summary, ``InputError`` if bad.
+
+    A problem is checked against ``domain``, or else the ``domain.pddl`` in its folder or
+    the folder above (the layout of ``domains/pddl/NAME/``).
+    """
+    path = Path(path)
+    try:
+        head = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise InputError(path, f"cannot read: {exc.strerror or exc}") from None
+    if re.search(r"\(\s*domain\s", _strip_comments(head), re.IGNORECASE) and not re.search(
+        r"\(\s*problem\s", _strip_comments(head), re.IGNORECASE
+    ):
+        parsed = read_domain(path)
+        return (
+            f"ok (PDDL domain {parsed.name}: {len(parsed.actions)} actions, "
+            f"{len(parsed.fluents)} predicates)"
+        )
+    if domain is None:
+        for candidate in (path.parent / "domain.pddl", path.parent.parent / "domain.pddl"):
+            if candidate.is_file() and candidate != path:
+                domain = candidate
+                break
+        else:
+            raise InputError(path, "a PDDL problem: no domain.pddl found next to it or above")
+    parsed = read_problem(domain, path)
+    return f"ok (PDDL problem {parsed.name}: {len(parsed.all_objects)} objects, domain {domain})"
+
+
+def _strip_comments(text: str) -> str:
+    return "\n".join(line.split(";", 1)[0] for line in text.splitlines())

@@ -24,9 +24,13 @@ from ddp.planning.planners import plan_from_pddl
 
 def independently_valid(domain, problem_path, actions) -> bool:
     """unified-planning's validator on a freshly parsed problem (not the planner's copy)."""
+    import warnings
+
     from unified_planning.io import PDDLReader
 
-    problem = PDDLReader().parse_problem(str(domain), str(problem_path))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)  # pyparsing names inside the reader
+        problem = PDDLReader().parse_problem(str(domain), str(problem_path))
     steps = plan_from_pddl(problem, actions)
     with PlanValidator(problem_kind=problem.kind, plan_kind=steps.kind) as validator:
         return validator.validate(problem, steps).status == ValidationResultStatus.VALID
@@ -143,3 +147,17 @@ def test_malformed_problem_raises_input_error_with_position(tmp_path):
     with pytest.raises(InputError) as info:
         plan(OFFICE_DOMAIN, bad)
     assert (info.value.path, info.value.line, info.value.col) == (bad, 3, 23)
+
+
+def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
+    from cases import DATA
+
+    from ddp.planning import check_pddl
+
+    assert check_pddl(OFFICE_DOMAIN).startswith("ok (PDDL domain office: 5 actions")
+    assert "office-5" in check_pddl(office_problem_file(5))
+    assert "blocks-4-0" in check_pddl(DATA / "blocks" / "problem.pddl")
+    lonely = tmp_path / "p.pddl"
+    lonely.write_text("(define (problem p) (:domain d) (:init) (:goal (and)))")
+    with pytest.raises(InputError):
+        check_pddl(lonely)

@@ -1,0 +1,80 @@
+"""The office domain's files: actions, influence matrix (Table 2), problem generator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from cases import OFFICE, OFFICE_DOMAIN, office_problem_file
+
+from ddp.planning import office_problem, read_domain, read_problem
+
+BEHAVIORS = [
+    "CloseToDoor",
+    "InCorridor",
+    "TimeOut",
+    "TurnToDoor",
+    "GoThruDoor",
+    "FollowRightWall",
+    "FollowLeftWall",
+    "AvoidColl",
+    "Wander",
+]
+TABLE_2 = [5, 0, 0, 0, 0, -5, -5, 0, -2]  # the paper's GO-IN-RM(x) column
+
+
+def test_domain_has_the_operators_and_predicates():
+    domain = read_domain(OFFICE_DOMAIN)
+    assert {a.name for a in domain.actions} == {
+        "go-to-door",
+        "go-in-rm",
+        "leave-rm",
+        "pick-up",
+        "deliver",
+    }
+    names = {f.name for f in domain.fluents}
+    for predicate in (
+        "in-room",
+        "close-to",
+        "at",
+        "in-corridor",
+        "door-of",
+        "carrying",
+        "letter-at",
+        "delivered",
+    ):
+        assert predicate in names
+    go_in = domain.action("go-in-rm")
+    assert [str(p) for p in go_in.preconditions] == ["(close-to(r) and in-corridor)"]
+
+
+def test_influence_matrix_loads_and_has_table_2():
+    influence = pytest.importorskip("ddp.runtime.influence")
+    domain = read_domain(OFFICE_DOMAIN)
+    matrix = influence.InfluenceMatrix.load(
+        OFFICE / "influence.txt", behaviors=BEHAVIORS, operators=[a.name for a in domain.actions]
+    )
+    assert set(matrix.operators) == {a.name for a in domain.actions}
+    np.testing.assert_array_equal(matrix.column("go-in-rm", BEHAVIORS), TABLE_2)
+    for symbolic in ("pick-up", "deliver"):
+        assert not matrix.column(symbolic, BEHAVIORS).any()
+    for schema in matrix.operators:
+        assert np.all(np.abs(matrix.column(schema, BEHAVIORS)) <= 40)
+
+
+@pytest.mark.parametrize("rooms", [2, 5, 20, 50])
+def test_generated_problems_parse_with_the_right_sizes(rooms):
+    problem = read_problem(OFFICE_DOMAIN, office_problem_file(rooms))
+    room_type = problem.user_type("room")
+    assert len(list(problem.objects(room_type))) == rooms
+
+
+def test_generator_is_deterministic_and_seeded():
+    assert office_problem(20, seed=1) == office_problem(20, seed=1)
+    assert office_problem(20, seed=1).letters != office_problem(20, seed=2).letters
+    problem = office_problem(30, letters=7, start="roomab")
+    assert len(problem.letters) == 7 and problem.rooms[27] == "roomab"
+    assert "(in-room roomab)" in problem.init()
+    for here, there in problem.letters.values():
+        assert here != there
+    with pytest.raises(ValueError):
+        office_problem(1)
