@@ -160,24 +160,19 @@ def test_online_recognizer(chronicles, data, params):
 
 
 @needs_recognizer
-def test_replay_json_through_the_cli(capsys):
+@pytest.mark.parametrize("online", [False, True])
+def test_replay_json_through_the_cli(capsys, online):
     from ddp.cli import main
 
+    args = ["replay", str(DATA / "activations.csv"), "--chronicles", str(DATA / "inroom.chr")]
+    args += ["--json"] + (["--online"] if online else [])
     try:
-        status = main(
-            [
-                "replay",
-                str(DATA / "activations.csv"),
-                "--chronicles",
-                str(DATA / "inroom.chr"),
-                "--json",
-            ]
-        )
+        status = main(args)
     except SystemExit as exc:  # click's standalone mode
         status = exc.code
     assert status in (0, None)
-    out = json.loads(capsys.readouterr().out)
-    items = out if isinstance(out, list) else out.get("occurrences", out)
+    # One JSON object per occurrence and line.
+    items = [json.loads(line) for line in capsys.readouterr().out.splitlines() if line.strip()]
     assert len(items) == 1
     got, e = items[0], EXPECTED[0]
     assert (got["chronicle"], got["tick"]) == (e["chronicle"], e["tick"])
@@ -185,6 +180,9 @@ def test_replay_json_through_the_cli(capsys):
     assert got["fact"]["name"] == e["fact"]["name"]
     assert got["fact"]["tick"] == e["fact"]["tick"]
     assert got["fact"]["time"] == pytest.approx(e["fact"]["time"])
+    assert got["points"]["t"] == e["tick"]
+    if online:
+        assert 276 <= got["reported_tick"] <= 279
 
 
 @needs_recognizer
