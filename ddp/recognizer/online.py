@@ -96,8 +96,10 @@ class _Part:
 def horizon_ticks(program: Program, default_ticks: int) -> int:
     """How far back an occurrence's points can lie from its recognition point.
 
-    The longest ``p_n - p_0`` the bounds and the strict order allow (shortest paths in the
-    chronicle's distance graph); a chronicle without such a bound gets ``default_ticks``.
+    The longest ``p_n - p_i`` the bounds and the strict order allow (shortest paths in the
+    chronicle's distance graph); a point without such a bound that shares a run or edge
+    with the next point needs nothing more (runs are kept whole while they are recent).
+    A chronicle with a point bounded neither way gets ``default_ticks``.
     """
     worst = 0
     for cc in program.chronicles:
@@ -110,7 +112,12 @@ def horizon_ticks(program: Program, default_ticks: int) -> int:
             dist[i, j] = min(dist[i, j], d)  # p_j - p_i <= d
         for k in range(n):
             dist = np.minimum(dist, dist[:, k : k + 1] + dist[k : k + 1, :])
-        span = dist[0, n - 1]
+        back = dist[:, n - 1].copy()  # the latest p_n - p_i allowed
+        _, pair = reduce_gestalts(cc.chronicle)
+        for i in range(n - 2, -1, -1):
+            if not np.isfinite(back[i]) and pair[i]:
+                back[i] = back[i + 1]  # p_i shares a run or edge with p_i+1: kept whole
+        span = back.max()
         worst = max(worst, int(span) if np.isfinite(span) else default_ticks)
     return worst
 
