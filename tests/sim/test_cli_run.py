@@ -94,3 +94,13 @@ def test_behavior_inventory_breaking_level_rules(scenario, capsys):
     sc.write_text(text)
     err = _fails(["run", str(scenario), "--seconds", "1"], capsys)
     assert err.startswith(f"{sc}:") and "may not modulate" in err
+
+
+def test_gif_of_the_trajectory(scenario, tmp_path):
+    from PIL import Image
+
+    out = tmp_path / "run"
+    rc = main(["run", str(scenario), "--seconds", "2", "--out", str(out), "--gif", "--quiet"])
+    assert rc == 0
+    with Image.open(out / "trajectory.gif") as gif:
+        assert gif.format == "GIF" and gif.n_frames >= 5
