@@ -154,7 +154,7 @@ def reduce_gestalts(
 
 _FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
 # The unary kinds whose interval ids a pair key (signal, key) is read from.
-_KEY_OF = {
+KEY_OF = {
     "h": "h",
     "l": "l",
     "rs": "rs",
@@ -202,7 +202,7 @@ def _compile_one(
         fams = [f"{kind}({q(used[s].name)})" for s, kind in conds]
         ids: dict[tuple[str, str], str] = {}
         for n, (s, kind) in enumerate(conds):
-            ids.setdefault((s, _KEY_OF[kind]), f"R{n}")
+            ids.setdefault((s, KEY_OF[kind]), f"R{n}")
         for h in c.holds:
             if order[h.point] == k:
                 fams.append(f"fact({q(h.predicate)}, {_args(h.args)})")

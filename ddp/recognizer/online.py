@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
+from ddp.recognizer.compiler import KEY_OF, Program, compile_chronicles, reduce_gestalts
 from ddp.recognizer.language import ChronicleSet
 from ddp.recognizer.matching import (
     ChannelFacts,
@@ -97,8 +97,8 @@ def horizon_ticks(program: Program, default_ticks: int) -> int:
     """How far back an occurrence's points can lie from its recognition point.
 
     The longest ``p_n - p_i`` the bounds and the strict order allow (shortest paths in the
-    chronicle's distance graph); a point without such a bound that shares a run or edge
-    with the next point needs nothing more (runs are kept whole while they are recent).
+    chronicle's distance graph); a point without such a bound whose every run or edge is
+    shared with the next point needs nothing more (runs are kept whole while recent).
     A chronicle with a point bounded neither way gets ``default_ticks``.
     """
     worst = 0
@@ -113,10 +113,12 @@ def horizon_ticks(program: Program, default_ticks: int) -> int:
         for k in range(n):
             dist = np.minimum(dist, dist[:, k : k + 1] + dist[k : k + 1, :])
         back = dist[:, n - 1].copy()  # the latest p_n - p_i allowed
-        _, pair = reduce_gestalts(cc.chronicle)
+        unary, pair = reduce_gestalts(cc.chronicle)
+        held = {cc.chronicle.points.index(h.point) for h in cc.chronicle.holds}
         for i in range(n - 2, -1, -1):
-            if not np.isfinite(back[i]) and pair[i]:
-                back[i] = back[i + 1]  # p_i shares a run or edge with p_i+1: kept whole
+            own = {(sig, KEY_OF[kind]) for sig, kind in unary[i]}
+            if not np.isfinite(back[i]) and i not in held and own <= set(pair[i]):
+                back[i] = back[i + 1]  # p_i lies only in runs/edges it shares with p_i+1
         span = back.max()
         worst = max(worst, int(span) if np.isfinite(span) else default_ticks)
     return worst
