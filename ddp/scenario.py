@@ -266,24 +266,10 @@ def build(
     loop.state.on_event = on_event
     parts = Parts(scenario, world, engine, loop, run_dir)
     if recognize and scenario.chronicles:
-        try:
-            from ddp.recognizer import OnlineRecognizer
+        from ddp.runtime.recognition_hook import RecognitionHook
 
-            ready = hasattr(OnlineRecognizer, "push")
-        except ImportError:
-            ready = False
-        if not ready:
-            parts.warnings.append(
-                "the online recognizer (ddp.recognizer.OnlineRecognizer) is not available: "
-                "recognition skipped, facts.jsonl stays empty"
-            )
-        else:
-            from ddp.runtime.recognition_hook import RecognitionHook
-
-            parts.recognition = RecognitionHook(
-                scenario.chronicles, engine.behavior_names, world.dt_s
-            )
-            loop.add_hook(parts.recognition)
+        parts.recognition = RecognitionHook(scenario.chronicles, engine.behavior_names, world.dt_s)
+        loop.add_hook(parts.recognition)
     for section, (module, func) in SECTION_HOOKS.items():
         if scenario.section(section) is not None and section not in skip_sections:
             make = getattr(importlib.import_module(module), func)
