@@ -1,0 +1,57 @@
+"""The office sensor filters on real sensor data: doors, gaps, walls, corridor."""
+
+import math
+from pathlib import Path
+
+import pytest
+
+from ddp.runtime.office_percepts import OfficePerception
+from ddp.sim.arena import Start, load_arena
+from ddp.sim.robot import Noise
+from ddp.sim.world import Command, World
+
+ARENA = load_arena(Path(__file__).resolve().parents[2] / "examples" / "example1" / "arena.toml")
+
+
+def perceive_at(x, y, heading_deg=90.0, ticks=20):
+    world = World(ARENA, noise=Noise.ideal(), start=Start("probe", x, y, math.radians(heading_deg)))
+    perception = OfficePerception(spec=world.spec)
+    p = None
+    for _ in range(ticks):
+        p = perception.update(world.sense())
+        world.step(Command(0.0, 0.0))
+    return perception, p
+
+
+def test_the_wide_door_is_detected_and_tracked_in_the_world_frame():
+    perception, p = perceive_at(0.63, 4.6)
+    assert p.door_known
+    door = perception.door
+    assert door.width_m == pytest.approx(0.9, abs=0.12)
+    assert (door.cx, door.cy) == pytest.approx((0.0, 6.05), abs=0.1)
+    assert (door.nx, door.ny) == pytest.approx((-1.0, 0.0), abs=0.05)  # into the room
+    assert p.door_near > 0.9 and not p.door_passed and p.door_progress < 0
+
+
+def test_the_narrow_gap_is_not_a_door():
+    perception, p = perceive_at(0.63, 2.4)
+    assert not p.door_known and perception.door is None
+
+
+def test_left_wall_seen_by_both_side_sensors():
+    _, p = perceive_at(0.63, 4.0, ticks=60)  # smoothed over 0.35 s
+    assert p.left_wall and not p.right_wall and p.left_seen > 0.9
+    assert p.lf == pytest.approx(0.63 - 0.05 - 0.175, abs=1e-6)
+
+
+def test_corridor_evidence_in_the_corridor_not_in_the_room():
+    _, in_corridor = perceive_at(1.1, 1.0, ticks=80)
+    _, in_room = perceive_at(-2.0, 7.0, heading_deg=180.0, ticks=80)
+    assert in_corridor.corridor > 0.9
+    assert in_room.corridor < 0.1
+
+
+def test_obstacle_ahead_is_a_danger_with_an_avoiding_direction():
+    _, p = perceive_at(0.62, 1.45, ticks=4)  # the pillar at (0.45, 2.0), r 0.15, ahead-left
+    assert p.danger and p.front_m < 0.45
+    assert p.avoid_dir < 0  # steer right, away from the pillar and the wall
