@@ -57,7 +57,9 @@ def main() -> None:
         f"{'planner':<14} {'rooms':>5} {'state ms':>9} {'median ms':>10} {'max ms':>8} {'steps':>6}"
     )
     for planner in args.planner:
-        sizes = (5,) if planner.startswith("pyperplan") else (5, 20, 50)  # pyperplan blows up
+        sizes = (
+            (5, 20) if planner.startswith("pyperplan") else (5, 20, 50)
+        )  # pyperplan: seconds at 50
         for rooms in sizes:
             m = measure(rooms, planner, args.repeat)
             print(

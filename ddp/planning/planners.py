@@ -1,8 +1,8 @@
 """Calling off-the-shelf planners through unified-planning, validating every plan.
 
 Any one-shot planner unified-planning finds can be named (``fast-downward`` by default,
-``pyperplan``, ...). Planners that cannot handle negative preconditions get the problem
-compiled by unified-planning first and the plan mapped back. Planners without a timeout
+``pyperplan``, ...). Planners that cannot handle universal effects or negative
+preconditions get the problem compiled by unified-planning first and the plan mapped back. Planners without a timeout
 of their own (pyperplan runs in-process) are run in a forked child that is killed at the
 deadline. Every plan is checked by unified-planning's ``PlanValidator`` against the
 original problem before it is returned.
@@ -148,20 +148,46 @@ def _has_own_timeout(engine: Any) -> bool:
 
 
 def _compiled_for(engine: Any, problem: up_model.Problem) -> tuple[up_model.Problem, Any]:
-    """The problem in a form the engine supports, with the plan map-back (or None)."""
+    """The problem in a form the engine supports, with the plan map-back (or None).
+
+    Universal effects and negative preconditions are compiled away by unified-planning
+    when the engine cannot handle them (e.g. pyperplan); anything else is unsupported.
+    """
     if engine.supports(problem.kind):
         return problem, None
     from unified_planning.engines import CompilationKind
     from unified_planning.shortcuts import Compiler
 
-    kind = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
+    needed = []
+    if (
+        problem.kind.has_forall_effects()
+        or problem.kind.has_existential_conditions()
+        or (problem.kind.has_universal_conditions())
+    ):
+        needed.append(CompilationKind.QUANTIFIERS_REMOVING)
     if problem.kind.has_negative_conditions():
-        with Compiler(problem_kind=problem.kind, compilation_kind=kind) as compiler:
-            compiled = compiler.compile(problem, kind)
-        if engine.supports(compiled.problem.kind):
-            return compiled.problem, compiled.map_back_action_instance
+        needed.append(CompilationKind.NEGATIVE_CONDITIONS_REMOVING)
+    current, backs = problem, []
+    for kind in needed:
+        with Compiler(problem_kind=current.kind, compilation_kind=kind) as compiler:
+            compiled = compiler.compile(current, kind)
+        current = compiled.problem
+        backs.append(compiled.map_back_action_instance)
+    if needed and engine.supports(current.kind):
+        return current, _compose(backs)
     features = ", ".join(sorted(str(f).lower() for f in problem.kind.features))
     raise _Unsupported(f"{engine.name} cannot handle this problem ({features})")
+
+
+def _compose(backs: list[Any]) -> Any:
+    """Map an action of the last compiled problem back through every compilation."""
+
+    def back(action: Any) -> Any:
+        for step in reversed(backs):
+            action = step(action)
+        return action
+
+    return back
 
 
 def _status(result: Any) -> tuple[str, str]:

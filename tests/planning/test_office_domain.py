@@ -47,6 +47,25 @@ def test_domain_has_the_operators_and_predicates():
     assert [str(p) for p in go_in.preconditions] == ["(close-to(r) and in-corridor)"]
 
 
+def test_plans_are_close_to_one_door_at_a_time():
+    """After every go-to-door only its room is close-to (the universal effect)."""
+    from unified_planning.shortcuts import SequentialSimulator
+
+    from ddp.planning import plan
+    from ddp.planning.planners import plan_from_pddl
+
+    problem = read_problem(OFFICE_DOMAIN, office_problem_file(5))
+    result = plan(OFFICE_DOMAIN, office_problem_file(5))
+    close_to = problem.fluent("close-to")
+    rooms = list(problem.objects(problem.user_type("room")))
+    with SequentialSimulator(problem) as simulator:
+        state = simulator.get_initial_state()
+        for step in plan_from_pddl(problem, result.actions).actions:
+            state = simulator.apply(state, step)
+            near = [r for r in rooms if state.get_value(close_to(r)).is_true()]
+            assert len(near) <= 1, (step, near)
+
+
 def test_influence_matrix_loads_and_has_table_2():
     influence = pytest.importorskip("ddp.runtime.influence")
     domain = read_domain(OFFICE_DOMAIN)

@@ -67,6 +67,7 @@ def test_office_problems_with_fast_downward_deliver_every_letter(rooms):
 
 @pytest.mark.parametrize("rooms", [2, 5])
 def test_office_problems_with_pyperplan(rooms):
+    # pyperplan gets the universal effect of go-to-door compiled away by unified-planning
     path = office_problem_file(rooms)
     result = plan(OFFICE_DOMAIN, path, planner="pyperplan")
     assert result.solved, result.message
@@ -90,8 +91,8 @@ def test_fast_downward_timeout_is_reported():
 
 
 def test_pyperplan_timeout_kills_the_search():
-    # pyperplan's default search needs far more than a second (and gigabytes) here
-    result = plan(OFFICE_DOMAIN, office_problem_file(20), planner="pyperplan", timeout_s=1.0)
+    # pyperplan (in-process, no timeout of its own) needs seconds to ground 50 rooms
+    result = plan(OFFICE_DOMAIN, office_problem_file(50), planner="pyperplan", timeout_s=0.5)
     assert result.status == "timeout"
     assert result.seconds < 5
 

@@ -1,5 +1,6 @@
 ; Office mail delivery for a robot whose actions are executed by biasing behaviors
-; (plan-as-advice). Rooms open on one corridor through one door each.
+; (plan-as-advice). Rooms open on one corridor through one door each. STRIPS with typing
+; and one universal effect (go-to-door).
 ;   in-corridor        the robot is in the corridor
 ;   close-to ?r        the robot is in the corridor, close to the door of room ?r
 ;   at ?d              the robot is at door ?d (from localization; implies close-to)
@@ -10,7 +11,7 @@
 ;   destination ?l ?r  letter ?l is addressed to room ?r (static)
 ;   delivered ?l       letter ?l has been handed over in its destination room
 (define (domain office)
-  (:requirements :strips :typing)
+  (:requirements :strips :typing :conditional-effects)
   (:types room door letter)
   (:predicates
     (in-corridor)
@@ -23,11 +24,13 @@
     (destination ?l - letter ?r - room)
     (delivered ?l - letter))
 
-  ; Move along the corridor to the door of room ?r.
+  ; Move along the corridor to the door of room ?r. The robot is close to one door at a
+  ; time: the move forgets the door it left. (Plain STRIPS cannot say this with the target
+  ; as the only parameter; planners without universal effects get it compiled away.)
   (:action go-to-door
     :parameters (?r - room)
     :precondition (in-corridor)
-    :effect (close-to ?r))
+    :effect (and (forall (?o - room) (not (close-to ?o))) (close-to ?r)))
 
   ; Turn to the door of room ?r, pass it and enter the room.
   (:action go-in-rm
