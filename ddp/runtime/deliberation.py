@@ -14,7 +14,7 @@ stop = true                            # stop the run when the goal is reached/u
 at_door_m = [0.6, 0.9]                 # localization: enter / leave radius around a door
 [deliberation.timeouts]                # per operator schema, simulated seconds
 go-in-rm = 40.0
-[deliberation.on_timeout]              # atoms believed when an operator times out
+[deliberation.on_failure]              # believed when an operator fails (time-out, ...)
 go-in-rm = ["Blocked(?d)"]
 ```
 
@@ -53,7 +53,7 @@ _KEYS = {
     "stop",
     "at_door_m",
     "timeouts",
-    "on_timeout",
+    "on_failure",
     "default_timeout_s",
     "max_replans",
 }
@@ -126,9 +126,9 @@ class DeliberationConfig:
         executor = ExecutorConfig(
             timeouts_s={**base.timeouts_s, **{str(k): float(v) for k, v in timeouts.items()}},
             default_timeout_s=float(data.get("default_timeout_s", base.default_timeout_s)),
-            timeout_beliefs={
+            failure_beliefs={
                 str(k): [str(a) for a in (v if isinstance(v, list) else [v])]
-                for k, v in data.get("on_timeout", {}).items()
+                for k, v in data.get("on_failure", {}).items()
             },
             max_replans=int(data.get("max_replans", base.max_replans)),
         )
@@ -185,6 +185,8 @@ class ProblemPlanner:
                 )
             problem.add_goal(expression)
         result = plan_problem(problem, self.planner, self.timeout_s)
+        if result.status == "error":  # a planner process failing once is not the answer
+            result = plan_problem(problem, self.planner, self.timeout_s)
         steps = [ground(self.problem, a) for a in result.actions] if result.solved else []
         return Planned(
             result.status, steps, result.planner, time.perf_counter() - start, result.message

@@ -10,7 +10,8 @@ behavior's activation dynamics; the executor never touches an actuator. The rule
   the rest of the plan runs from the current beliefs and reaches the goal (a triangle-table
   reading: steps before it are **skipped**, they are not needed any more — opportunism);
   once current, an operator stays current while it runs, even when its own preconditions
-  stop holding (going through a door ends being at it);
+  stop holding (going through a door ends being at it) — unless all the preconditions it
+  consumes are gone and its effects did not come (it "went elsewhere");
 - **symbolic** operators (a zero influence column, e.g. ``deliver``) are carried out by
   asserting their effects once their preconditions hold (source ``executor``);
 - **replan** on a time-out of the current operator (per schema, simulated seconds), when
@@ -73,8 +74,9 @@ PlanFn = Callable[[set[Atom], list[Atom]], Planned]
 class ExecutorConfig:
     timeouts_s: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_TIMEOUTS_S))
     default_timeout_s: float = DEFAULT_TIMEOUT_S
-    # on a time-out of a schema, believe these atoms (``?name`` = the operator's parameter)
-    timeout_beliefs: Mapping[str, Sequence[str]] = field(default_factory=dict)
+    # when an operator of a schema fails (time-out, went elsewhere), believe these atoms
+    # (``?name`` = the operator's parameter of that name), e.g. ``Blocked(?d)``
+    failure_beliefs: Mapping[str, Sequence[str]] = field(default_factory=dict)
     max_replans: int = 12
 
     def timeout_for(self, schema: str) -> float:
@@ -118,6 +120,7 @@ class Executor:
         self.reason = ""
         self.replans = 0
         self.plan_seconds: list[float] = []
+        self.failures: list[Atom] = []  # atoms believed because an operator failed
         self._dirty = True
         self._pending: list[str] = []  # replan reasons waiting for the next step
         self._asserting = False
@@ -163,7 +166,12 @@ class Executor:
             self._pending.clear()
             return self._replan(time_s, reason, believed, first=not self.steps)
         if self._goal_holds(believed):
-            self._stop_operator(time_s, believed, finished=True)
+            if self.current is not None:
+                op = self.steps[self.current]
+                self._stop_operator(time_s, believed, finished=op.add <= believed)
+            for k in range(self.index, len(self.steps)):  # opportunism: the rest is not needed
+                self._skip(time_s, self.steps[k], believed, None)
+            self.index = len(self.steps)
             self.status = "reached"
             self.reason = "goal holds: " + ", ".join(map(str, self.goals))
             self.log({"time": time_s, "event": GOAL_REACHED, "reason": self.reason})
@@ -189,6 +197,11 @@ class Executor:
             return self._start(time_s, jump, believed)
         if self.current is not None:
             op = self.steps[self.current]
+            gone = self._went_elsewhere(op, believed)
+            if gone is not None:
+                self._stop_operator(time_s, believed, finished=False)
+                self._believe_failure(op, time_s)
+                return self._replan(time_s, f"serious change: {gone}", set(self.beliefs.atoms()))
             rest = self._reaches_goal(self.steps[self.current + 1 :], op.apply(believed))
             if rest is not None:
                 return self._replan(time_s, f"serious change: {rest}", believed)
@@ -216,6 +229,20 @@ class Executor:
             state = s.apply(state)
         missing = [str(g) for g in self.goals if g not in state]
         return f"the plan no longer reaches {', '.join(missing)}" if missing else None
+
+    @staticmethod
+    def _went_elsewhere(op: GroundOperator, believed: set[Atom]) -> str | None:
+        """The operator's own consumed preconditions are all gone but its effects are not
+        there: the world moved on as if some other operator had run (e.g. the robot went
+        into another room than the one go-in-rm was for)."""
+        consumed = op.pre_pos & op.delete
+        if not consumed or consumed & believed or op.add <= believed:
+            return None
+        missing = ", ".join(str(a) for a in sorted(op.add - believed))
+        return (
+            f"{op.name} went elsewhere: {', '.join(map(str, sorted(consumed)))} no longer "
+            f"hold but {missing} does not"
+        )
 
     def _latest_runnable(self, start: int, believed: set[Atom]) -> int | None:
         for j in range(len(self.steps) - 1, start - 1, -1):
@@ -280,17 +307,17 @@ class Executor:
         self.current = None
         self.set_influence(None)
 
-    def _skip(self, time_s: float, op: GroundOperator, believed: set[Atom], jump: int) -> None:
+    def _skip(
+        self, time_s: float, op: GroundOperator, believed: set[Atom], jump: int | None
+    ) -> None:
         held = [str(a) for a in sorted(op.add) if a in believed]
         why = f"effects already hold: {', '.join(held)}" if held else "not needed"
-        self.log(
-            {
-                "time": time_s,
-                "event": SKIP,
-                "operator": op.name,
-                "reason": f"{why}; the plan runs on from {self.steps[jump].name}",
-            }
+        then = (
+            f"the plan runs on from {self.steps[jump].name}"
+            if jump is not None
+            else ("the goal holds")
         )
+        self.log({"time": time_s, "event": SKIP, "operator": op.name, "reason": f"{why}; {then}"})
 
     def _timeout(self, op: GroundOperator, time_s: float) -> None:
         limit = self.config.timeout_for(op.schema)
@@ -300,19 +327,22 @@ class Executor:
         self._pending.append(reason)
 
     def _believe_failure(self, op: GroundOperator, time_s: float) -> None:
-        templates = self.config.timeout_beliefs.get(op.schema, ())
+        """A failed operator (timed out, went elsewhere): believe what its failure says."""
+        templates = self.config.failure_beliefs.get(op.schema, ())
         if not templates:
             return
         from ddp.beliefbase.records import Source
 
         names = list(self.parameters(op.schema)) if self.parameters else []
         binding = {f"?{n}": a for n, a in zip(names, op.args, strict=False)}
-        source = Source("executor", {"operator": op.name, "why": "time-out"})
+        source = Source("executor", {"operator": op.name, "why": "the operator failed"})
         for template in templates:
             text = template
             for key in sorted(binding, key=len, reverse=True):
                 text = text.replace(key, binding[key])
-            self.beliefs.assert_external(Atom.parse(text), time_s, source)
+            atom = Atom.parse(text)
+            self.failures.append(atom)
+            self.beliefs.assert_external(atom, time_s, source)
 
     def _replan(self, time_s: float, reason: str, believed: set[Atom], first: bool = False) -> bool:
         self._stop_operator(time_s, believed, finished=False)
@@ -339,9 +369,10 @@ class Executor:
             event["message"] = result.message
         self.log(event)
         if not result.solved:
-            return self._unreachable(
-                time_s, f"{result.planner}: {result.status}: {result.message or 'no plan'}"
-            )
+            why = f"{result.planner}: {result.status}: {result.message or 'no plan'}"
+            if self.failures:
+                why += " (believing " + ", ".join(map(str, self.failures)) + ")"
+            return self._unreachable(time_s, why)
         self.steps, self.index, self.current = list(result.steps), 0, None
         self.status = "running"
         return True

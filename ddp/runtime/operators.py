@@ -2,7 +2,9 @@
 
 The executor compares an operator's preconditions and effects with the belief base, so
 each plan step is turned once into plain sets of :class:`~ddp.beliefbase.atoms.Atom`
-(STRIPS: positive and negative literals, add and delete effects). ``project`` runs the
+(STRIPS: positive and negative literals, add and delete effects; a ``forall`` effect that
+deletes, e.g. "no longer close to any other room", is spelled out over the objects).
+``project`` runs the
 rest of a plan forward from a set of believed atoms, which is how a "serious change"
 (a fact the remaining plan relies on turned false) is found.
 """
@@ -75,8 +77,17 @@ def ground(problem: up_model.Problem, text: str) -> GroundOperator:
     add: set[Atom] = set()
     delete: set[Atom] = set()
     for effect in action.effects:
+        if effect.is_forall():  # (forall (?o) (when (p ?o) (not (p ?o)))): delete every p
+            if effect.value.is_true():
+                raise ValueError(f"{text}: only deleting forall effects are supported")
+            for extra in _forall_bindings(problem, effect.forall):
+                delete.add(_atom(effect.fluent, {**binding, **extra}))
+            continue
+        if effect.is_conditional():
+            raise ValueError(f"{text}: conditional effects are not supported")
         atom = _atom(effect.fluent, binding)
         (add if effect.value.is_true() else delete).add(atom)
+    delete -= add  # PDDL: an add wins over a delete of the same atom
     return GroundOperator(
         text, schema, args, frozenset(pos), frozenset(neg), frozenset(add), frozenset(delete)
     )
@@ -97,6 +108,14 @@ def project(steps: Sequence[GroundOperator], believed: set[Atom]) -> tuple[int, 
     return None
 
 
+def _forall_bindings(problem: Any, variables: Sequence[Any]) -> list[dict[str, str]]:
+    import itertools
+
+    domains = [[str(o) for o in problem.objects(v.type)] for v in variables]
+    names = [v.name for v in variables]
+    return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*domains)]
+
+
 def _atom(node: Any, binding: dict[str, str]) -> Atom:
     from ddp.beliefbase.atoms import pddl_to_camel
 
@@ -104,6 +123,8 @@ def _atom(node: Any, binding: dict[str, str]) -> Atom:
     for arg in node.args:
         if arg.is_parameter_exp():
             args.append(binding[arg.parameter().name])
+        elif arg.is_variable_exp():
+            args.append(binding[arg.variable().name])
         else:
             args.append(str(arg))
     return Atom(pddl_to_camel(node.fluent().name), tuple(args))

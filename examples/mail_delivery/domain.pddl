@@ -1,6 +1,8 @@
 ; The mail-delivery mission's domain: the office domain (domains/pddl/office) plus
 ; (blocked ?d): a door found impassable, believed after go-in-rm timed out at it.
-; go-in-rm names the door it goes through so that a blocked door rules it out.
+; go-in-rm names the door it goes through so that a blocked door rules it out, and
+; go-to-door ends being close to any other room (the robot is close to one door at a
+; time), so that no plan interleaves go-to-door steps for different rooms.
 ;
 ; Office mail delivery for a robot whose actions are executed by biasing behaviors
 ; (plan-as-advice). Rooms open on one corridor through one door each.
@@ -15,7 +17,7 @@
 ;   delivered ?l       letter ?l has been handed over in its destination room
 ;   blocked ?d         door ?d cannot be passed (closed, obstructed)
 (define (domain office-mission)
-  (:requirements :strips :typing :negative-preconditions)
+  (:requirements :strips :typing :negative-preconditions :conditional-effects)
   (:types room door letter)
   (:predicates
     (in-corridor)
@@ -29,11 +31,12 @@
     (delivered ?l - letter)
     (blocked ?d - door))
 
-  ; Move along the corridor to the door of room ?r.
+  ; Move along the corridor to the door of room ?r, away from any other door.
   (:action go-to-door
     :parameters (?r - room)
     :precondition (in-corridor)
-    :effect (close-to ?r))
+    :effect (and (forall (?o - room) (when (close-to ?o) (not (close-to ?o))))
+                 (close-to ?r)))
 
   ; Turn to door ?d of room ?r, pass it and enter the room.
   (:action go-in-rm

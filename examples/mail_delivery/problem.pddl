@@ -1,5 +1,6 @@
-; The robot is in the corridor with letter1 for roomb. letter2 (in roomb, for roomc)
-; only matters when a new goal Delivered(letter2) arrives during the run.
+; The robot is in the corridor with two letters for roomb; the mission's goal is letter1
+; delivered. letter2 only matters when a new goal Delivered(letter2) arrives during the
+; run (the new_goal fault).
 (define (problem mail-delivery)
   (:domain office-mission)
   (:objects
@@ -10,5 +11,5 @@
     (in-corridor)
     (door-of doora rooma) (door-of doorb roomb) (door-of doorc roomc)
     (carrying letter1) (destination letter1 roomb)
-    (letter-at letter2 roomb) (destination letter2 roomc))
+    (carrying letter2) (destination letter2 roomb))
   (:goal (delivered letter1)))

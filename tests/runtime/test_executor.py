@@ -1,0 +1,277 @@
+"""The executor's rules with a tiny fake belief base and planner (no clingo, no physics).
+
+Operators come from the real mission domain (grounded by unified-planning), so the
+preconditions and effects are the ones the mission runs with; the belief base is a set.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ddp.beliefbase.atoms import Atom
+from ddp.runtime.executor import Executor, ExecutorConfig, Planned
+from ddp.runtime.operators import ground, project
+
+MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"
+PLAN = ["(go-to-door roomb)", "(go-in-rm roomb doorb)", "(deliver letter1 roomb)"]
+STATIC = {"DoorOf(doora, rooma)", "DoorOf(doorb, roomb)", "Destination(letter1, roomb)"}
+
+
+@pytest.fixture(scope="module")
+def problem():
+    from ddp.planning import read_problem
+
+    return read_problem(MISSION / "domain.pddl", MISSION / "problem.pddl")
+
+
+class FakeBeliefs:
+    def __init__(self, atoms) -> None:
+        self.set = {Atom.parse(a) for a in atoms}
+        self.log: list[tuple[str, str]] = []
+
+    def atoms(self):
+        return sorted(self.set)
+
+    def assert_external(self, atom, time_s, source=None):
+        self.set.add(Atom.parse(atom))
+        self.log.append(("asserted", str(atom)))
+        return [atom]
+
+    def retract(self, atom, time_s, reason="retracted"):
+        self.set.discard(Atom.parse(atom))
+        self.log.append(("retracted", str(atom)))
+        return [atom]
+
+    def change(self, add=(), remove=()):
+        self.set |= {Atom.parse(a) for a in add}
+        self.set -= {Atom.parse(a) for a in remove}
+
+
+class Harness:
+    """An executor over FakeBeliefs whose planner returns scripted plans in turn."""
+
+    SYMBOLIC = {"deliver", "pick-up"}
+
+    def __init__(self, problem, atoms, plans, goals=("Delivered(letter1)",), **config):
+        self.beliefs = FakeBeliefs(atoms)
+        self.events: list[dict] = []
+        self.influence: list[np.ndarray | None] = []
+        self.calls: list[set[Atom]] = []
+        scripted = list(plans)
+
+        def plan_fn(believed, goal):
+            self.calls.append(set(believed))
+            actions = scripted.pop(0) if scripted else None
+            if actions is None:
+                return Planned("unsolvable", [], "fake", 0.01, "no plan")
+            return Planned("solved", [ground(problem, a) for a in actions], "fake", 0.01)
+
+        def column(schema):
+            return np.zeros(3) if schema in self.SYMBOLIC else np.array([5.0, -5.0, 0.0])
+
+        self.executor = Executor(
+            self.beliefs,
+            plan_fn,
+            goals,
+            column,
+            self.influence.append,
+            self.events.append,
+            ExecutorConfig(**config),
+            parameters=lambda s: [p.name for p in problem.action(s).parameters],
+        )
+
+    def step(self, t, add=(), remove=()):
+        if add or remove:
+            self.beliefs.change(add, remove)
+            self.executor.notify()
+        self.executor.step(t)
+
+    def kinds(self):
+        return [(e["event"], e.get("operator")) for e in self.events]
+
+
+START = {"InCorridor", "Carrying(letter1)", *STATIC}
+
+
+def test_operators_ground_from_the_domain(problem) -> None:
+    op = ground(problem, "(go-in-rm roomb doorb)")
+    assert op.name == "go-in-rm(roomb, doorb)"
+    assert op.pre_pos == {
+        Atom.parse(a) for a in ("CloseTo(roomb)", "InCorridor", "DoorOf(doorb, roomb)")
+    }
+    assert op.pre_neg == {Atom.parse("Blocked(doorb)")}
+    assert op.add == {Atom.parse("InRoom(roomb)")}
+    assert op.delete == {Atom.parse("InCorridor"), Atom.parse("CloseTo(roomb)")}
+    steps = [ground(problem, a) for a in PLAN]
+    assert project(steps, {Atom.parse(a) for a in START}) is None
+    broken = project(steps[1:], {Atom.parse(a) for a in START})
+    assert broken == (0, ["CloseTo(roomb)"])
+
+
+def test_first_operator_and_its_influence(problem) -> None:
+    h = Harness(problem, START, [PLAN])
+    h.step(0.0)
+    assert h.kinds() == [("plan", None), ("operator", "go-to-door(roomb)")]
+    assert h.events[0]["plan"] == [
+        "go-to-door(roomb)",
+        "go-in-rm(roomb, doorb)",
+        "deliver(letter1, roomb)",
+    ]
+    assert h.influence[-1] is not None and h.influence[-1][0] == 5.0
+    h.step(0.025)
+    h.step(0.05)
+    assert len(h.events) == 2, "nothing changed: no new decision"
+    assert len(h.calls) == 1
+
+
+def test_whole_mission_done_by_effects(problem) -> None:
+    h = Harness(problem, START, [PLAN])
+    h.step(0.0)
+    h.step(10.0, add=["At(doorb)", "CloseTo(roomb)"])
+    assert h.kinds()[-2:] == [("done", "go-to-door(roomb)"), ("operator", "go-in-rm(roomb, doorb)")]
+    # going through the door ends being at it: the operator stays current
+    h.step(12.0, remove=["At(doorb)", "CloseTo(roomb)"])
+    assert h.executor.operator.name == "go-in-rm(roomb, doorb)"
+    assert ("replan", None) not in h.kinds()
+    h.step(15.0, add=["InRoom(roomb)"], remove=["InCorridor"])
+    kinds = h.kinds()
+    assert ("done", "go-in-rm(roomb, doorb)") in kinds
+    # deliver is symbolic: the executor asserts its effects, the influence is cleared
+    assert ("asserted", "Delivered(letter1)") in h.beliefs.log
+    assert ("retracted", "Carrying(letter1)") in h.beliefs.log
+    assert kinds[-2:] == [("done", "deliver(letter1, roomb)"), ("goal_reached", None)]
+    assert h.influence[-1] is None
+    assert h.executor.status == "reached"
+
+
+def test_achieved_operator_is_skipped(problem) -> None:
+    h = Harness(problem, START, [PLAN])
+    h.step(0.0)
+    # the robot turns out to be at doorb already: go-to-door's effect holds
+    h.step(0.025, add=["At(doorb)", "CloseTo(roomb)"])
+    h2 = Harness(problem, {*START, "CloseTo(roomb)"}, [PLAN])
+    h2.step(0.0)
+    assert ("skip", "go-to-door(roomb)") in h2.kinds()
+    assert h2.kinds()[-1] == ("operator", "go-in-rm(roomb, doorb)")
+    skip = next(e for e in h2.events if e["event"] == "skip")
+    assert "CloseTo(roomb)" in skip["reason"]
+
+
+def test_opportunism_jumps_to_a_later_step(problem) -> None:
+    h = Harness(problem, START, [PLAN])
+    h.step(0.0)
+    # the robot ends up in roomb while still heading for the door (e.g. pushed in)
+    h.step(5.0, add=["InRoom(roomb)"], remove=["InCorridor"])
+    kinds = h.kinds()
+    assert ("skip", "go-in-rm(roomb, doorb)") in kinds
+    assert ("goal_reached", None) in kinds
+    assert len(h.calls) == 1, "no replanning was needed"
+
+
+def test_timeout_replans_with_the_failure_believed(problem) -> None:
+    second = ["(go-to-door roomb)", "(go-in-rm roomb doorb)", "(deliver letter1 roomb)"]
+    h = Harness(
+        problem,
+        START,
+        [PLAN, second, None],
+        timeouts_s={"go-to-door": 20.0, "go-in-rm": 10.0},
+        failure_beliefs={"go-in-rm": ["Blocked(?d)"]},
+    )
+    h.step(0.0)
+    h.step(19.9)
+    assert ("replan", None) not in h.kinds()
+    h.step(20.1)  # go-to-door ran too long
+    replan = next(e for e in h.events if e["event"] == "replan")
+    assert replan["reason"].startswith("time-out: go-to-door(roomb)")
+    assert h.kinds()[-1] == ("operator", "go-to-door(roomb)")
+    h.step(21.0, add=["At(doorb)", "CloseTo(roomb)"])
+    h.step(31.5)  # go-in-rm timed out at doorb
+    assert ("asserted", "Blocked(doorb)") in h.beliefs.log
+    assert Atom.parse("Blocked(doorb)") in h.calls[-1], "the replan sees the failure"
+    last = h.events[-1]
+    assert last["event"] == "goal_unreachable" and "unsolvable" in last["reason"]
+    assert h.executor.status == "unreachable" and h.influence[-1] is None
+
+
+def test_plan_that_cannot_reach_the_goal_is_replaced(problem) -> None:
+    h = Harness(problem, START, [["(go-to-door roomb)"], PLAN])
+    h.step(0.0)
+    replan = [e for e in h.events if e["event"] == "replan"]
+    assert len(replan) == 1
+    assert replan[0]["reason"] == "serious change: the plan no longer reaches Delivered(letter1)"
+    assert h.executor.operator.name == "go-to-door(roomb)"
+    assert len(h.executor.steps) == 3
+
+
+def test_new_goal_replans(problem) -> None:
+    h = Harness(problem, START, [PLAN, PLAN])
+    h.step(0.0)
+    h.executor.add_goal("Delivered(letter1)", 4.0)  # already a goal: still a replan request
+    h.executor.add_goal("InRoom(roomb)", 4.0)
+    h.step(4.0)
+    replan = [e for e in h.events if e["event"] == "replan"]
+    assert len(replan) == 1 and "new goal InRoom(roomb)" in replan[0]["reason"]
+    assert h.events[-2]["goal"] == ["Delivered(letter1)", "InRoom(roomb)"]
+
+
+def test_serious_change_replans(problem) -> None:
+    h = Harness(problem, START, [PLAN, PLAN])
+    h.step(0.0)
+    h.step(2.0, remove=["Carrying(letter1)"])  # deliver relies on it
+    replan = next(e for e in h.events if e["event"] == "replan")
+    assert replan["reason"] == "serious change: deliver(letter1, roomb) needs Carrying(letter1)"
+
+
+def test_replans_are_bounded(problem) -> None:
+    h = Harness(problem, START, [PLAN] * 10, max_replans=2)
+    h.step(0.0)
+    for k in range(4):
+        h.step(
+            1.0 + k,
+            remove=["Carrying(letter1)"] if k % 2 == 0 else (),
+            add=["Carrying(letter1)"] if k % 2 else (),
+        )
+        h.beliefs.change(remove=["Carrying(letter1)"])
+        h.executor.notify()
+        h.step(1.5 + k)
+    assert h.executor.status == "unreachable"
+    assert "gave up after 2 replans" in h.events[-1]["reason"]
+
+
+def test_goal_achieved_on_the_way_skips_the_rest(problem) -> None:
+    h = Harness(problem, START, [PLAN])
+    h.step(0.0)
+    # the addressee met in the corridor takes the letter: an external fact
+    h.step(6.0, add=["Delivered(letter1)"], remove=["Carrying(letter1)"])
+    kinds = h.kinds()
+    assert kinds[-4:] == [
+        ("skip", "go-to-door(roomb)"),
+        ("skip", "go-in-rm(roomb, doorb)"),
+        ("skip", "deliver(letter1, roomb)"),
+        ("goal_reached", None),
+    ]
+    assert ("done", "go-to-door(roomb)") not in kinds
+    assert h.influence[-1] is None
+
+
+def test_operator_that_went_elsewhere_fails(problem) -> None:
+    h = Harness(
+        problem,
+        START,
+        [PLAN, None],
+        failure_beliefs={"go-in-rm": ["Blocked(?d)"]},
+    )
+    h.step(0.0)
+    h.step(10.0, add=["At(doorb)", "CloseTo(roomb)"])
+    h.step(14.0, remove=["At(doorb)", "CloseTo(roomb)"])  # passing the door: still fine
+    assert ("replan", None) not in h.kinds()
+    # the robot ends up in roomc instead
+    h.step(30.0, add=["InRoom(roomc)"], remove=["InCorridor"])
+    replan = next(e for e in h.events if e["event"] == "replan")
+    assert "go-in-rm(roomb, doorb) went elsewhere" in replan["reason"]
+    assert ("asserted", "Blocked(doorb)") in h.beliefs.log
+    assert h.events[-1]["event"] == "goal_unreachable"
+    assert "Blocked(doorb)" in h.events[-1]["reason"]
