@@ -116,7 +116,9 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
             rows = np.flatnonzero(bad.to_numpy())
             row = int(rows[0]) + 1 if rows.size else 1
             shown = f" ({column[row - 1]!r})" if rows.size else ""
-            raise InputError(path, f"column '{col}' is not numeric ({dtype}){shown}", row, col_index, col)
+            raise InputError(
+                path, f"column '{col}' is not numeric ({dtype}){shown}", row, col_index, col
+            )
     frame = frame.select(pl.all().cast(pl.Float64))
     for col_index, col in enumerate(frame.columns, start=1):
         x = frame.get_column(col).to_numpy()

@@ -15,6 +15,7 @@ reaches, and every point between in that edge's span.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -30,6 +31,27 @@ STATIC_FILES = ("qualitative.lp", "chronicles.lp")
 def static_program() -> str:
     """The chronicle-independent rules."""
     return "\n".join((ASP_DIR / name).read_text() for name in STATIC_FILES)
+
+
+@cache
+def generic_step_rules() -> str:
+    """The step rules once, with the point index as a variable (``K`` to ``J = K + 1``).
+
+    Fewer rules to ground than the written-out blocks, but recursive through negation
+    and aggregates at the predicate level, so clingo's solver (not the grounder alone)
+    settles the model. Cheaper for the small windows of online recognition.
+    """
+    text = (ASP_DIR / "step.lp").read_text()
+    text = re.sub(r"\b(\w+)@K\(C, B, ", r"\1(C, B, K, ", text)
+    text = re.sub(r"\b(\w+)@J\(C, B, ", r"\1(C, B, J, ", text)
+    text = text.replace("@K", "K").replace("@J", "J")
+    rules = []
+    for chunk in re.split(r"(?<=\.)\n", text):
+        lines = [ln for ln in chunk.splitlines() if ln.strip() and not ln.lstrip().startswith("%")]
+        rule = "\n".join(lines).rstrip()
+        if ":-" in rule:
+            rules.append(rule[:-1] + ", step(C, K, J).")
+    return "step(C, K, K+1) :- last(C, N), K = 0..N-1.\n" + "\n".join(rules) + "\n"
 
 
 @cache
@@ -79,8 +101,20 @@ class Program:
     def generated(self) -> str:
         return "\n".join(c.rules for c in self.chronicles)
 
-    def text(self) -> str:
-        """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``."""
+    def text(self, unrolled: bool = True) -> str:
+        """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``.
+
+        ``unrolled``: the step rules written out per point (stratified, linear grounding);
+        otherwise once with the point as a variable (fewer rules, for small windows).
+        """
+        if not unrolled:
+            static = static_program().replace(
+                "piece0(C, B, S, E, Y) :-", "piece(C, B, 0, S, E, Y) :-"
+            )
+            static = static.replace("#defined form0/6.", "#defined form/7.")
+            # small windows: plain joins of the intervals, no bucket index
+            generated = re.sub(r", ivb\([^()]*(\([^()]*\))?[^()]*\)", "", self.generated())
+            return "\n".join([static, generic_step_rules(), generated])
         steps = max((len(c.points) for c in self.chronicles), default=1) - 1
         return "\n".join(
             [static_program(), *(step_rules(k) for k in range(steps)), self.generated()]

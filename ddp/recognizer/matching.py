@@ -130,12 +130,18 @@ def merge_facts(facts: Iterable[FactInterval], n_ticks: int) -> list[FactInterva
     return out
 
 
-def solve(program: Program, facts_text: str) -> list[Match]:
-    """Ground the program with the facts once and read its single model."""
+def solve(program: Program, facts_text: str, unrolled: bool = True) -> list[Match]:
+    """Ground the program with the facts once and read its single model.
+
+    ``unrolled=False`` uses the compact step rules (see :meth:`Program.text`).
+    """
     import clingo
+    from clingo import ast
 
     ctl = clingo.Control(["--warn=none"])
-    ctl.add("base", [], program.text())
+    with ast.ProgramBuilder(ctl) as builder:
+        for statement in _parsed(program, unrolled):
+            builder.add(statement)
     ctl.add("base", [], facts_text)
     ctl.ground([("base", [])])
     found: dict[tuple, Match] = {}
@@ -157,6 +163,24 @@ def solve(program: Program, facts_text: str) -> list[Match]:
         if m is not None:
             m.points[j.number] = v.number
     return sorted(found.values(), key=lambda m: (m.tick, m.chronicle, m.binding))
+
+
+_PARSED: dict[tuple[int, bool], tuple[Program, list]] = {}
+
+
+def _parsed(program: Program, unrolled: bool) -> list:
+    """The program's statements, parsed once per program (online calls reuse them)."""
+    from clingo import ast
+
+    key = (id(program), unrolled)
+    hit = _PARSED.get(key)
+    if hit is None or hit[0] is not program:
+        statements: list = []
+        ast.parse_string(program.text(unrolled), statements.append)
+        if len(_PARSED) > 64:
+            _PARSED.clear()
+        _PARSED[key] = hit = (program, statements)
+    return hit[1]
 
 
 def _binding(sym) -> tuple[str, ...]:

@@ -396,7 +396,7 @@ class OnlineRecognizer:
         )
         self.calls += 1
         self.calls_by[part.name] = self.calls_by.get(part.name, 0) + 1
-        occs = to_occurrences(part.program, solve(part.program, text), self.dt_s)
+        occs = to_occurrences(part.program, solve(part.program, text, unrolled=False), self.dt_s)
         for key in [k for k in self._pending if k[0] == part.name]:
             del self._pending[key]
         out = []
