@@ -27,6 +27,7 @@ class RobotSpec:
     laser_hz: float = 10.0
     # infrared side sensors: left front, left rear, right front, right rear
     ir_range_m: float = 0.8
+    ir_hz: float = 20.0  # like Sharp GP2D-class triangulation sensors (about 25 Hz)
     ir_x_m: float = 0.17
 
     def laser_angles(self) -> np.ndarray:

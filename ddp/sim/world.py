@@ -129,6 +129,9 @@ class World:
         self._laser = np.full(nl, self.spec.laser_range_m)
         self._laser_tick = -1
         self._laser_every = max(1, round(1.0 / (self.spec.laser_hz * dt_s)))
+        self._ir_every = max(1, round(1.0 / (self.spec.ir_hz * dt_s)))
+        self._ir_tick = -1
+        self._ir_ranges = np.full(4, self.spec.ir_range_m)
         n = self.noise
         self._noise_block: np.ndarray | None = None
         self._ir_noise: np.ndarray | None = None
@@ -248,7 +251,7 @@ class World:
     # -- observation -------------------------------------------------------------------
     def sense(self) -> Readings:
         """Laser (beams from right to left; a new scan at ``laser_hz``), IR side ranges
-        (every tick), bumpers and odometry."""
+        (new at ``ir_hz``), bumpers and odometry (every tick)."""
         body = self.body
         x, y, a = body.position.x, body.position.y, body.angle
         c, s = math.cos(a), math.sin(a)
@@ -263,6 +266,21 @@ class World:
                 self._laser += n.laser_m * self._noise_block[k, :-4]
                 np.clip(self._laser, 0.0, self.spec.laser_range_m, out=self._laser)
             self._laser_tick = self.tick
+        if self.tick - self._ir_tick >= self._ir_every or self._ir_tick < 0:
+            self._ir_ranges = self._infrared(x, y, c, s, k)
+            self._ir_tick = self.tick
+        return Readings(
+            self._laser,
+            self._ir_ranges,
+            self._bumpers,
+            Pose(*self._odom),
+            self._v,
+            self._w,
+            fresh,
+        )
+
+    def _infrared(self, x: float, y: float, c: float, s: float, k: int) -> np.ndarray:
+        n = self.noise
         ir = []
         query = self.space.segment_query_first
         reach = self.spec.ir_range_m
@@ -274,15 +292,7 @@ class World:
             )
             r = reach if hit is None else hit.alpha * reach
             ir.append(min(max(r + n.ir_m * e, 0.0), reach))
-        return Readings(
-            self._laser,
-            np.array(ir),
-            self._bumpers,
-            Pose(*self._odom),
-            self._v,
-            self._w,
-            fresh,
-        )
+        return np.array(ir)
 
     def _scan(self, x: float, y: float, c: float, s: float) -> None:
         rot = np.array([[c, -s], [s, c]])
