@@ -298,6 +298,7 @@ class ScenarioRun:
     facts: Any
     plan_events: list[dict]
     summary: dict[str, Any]
+    events: list[dict] = field(default_factory=list)  # facts.jsonl, every key
 
     @classmethod
     def load(cls, run_dir: str | Path) -> ScenarioRun:
@@ -340,6 +341,7 @@ class ScenarioRun:
             facts=facts,
             plan_events=plan,
             summary=meta.get("summary", {}),
+            events=events,
         )
 
     # -- helpers for assertions ------------------------------------------------------
