@@ -69,12 +69,14 @@ def offline_seconds(path: Path, repeats: int) -> tuple[list[float], list]:
 
 
 def online_run(path: Path, use_tracemalloc: bool) -> dict:
-    """Push every tick of the log, timing each push; sample memory every 30 simulated min."""
+    """Push every tick of the log, timing each push; sample memory every 30 simulated min
+    (every eighth of the log if it is shorter than four hours)."""
     log = read_log(path)
     chrons = load_chronicles(CHRONICLES)
     rows = np.column_stack([log.values(s) for s in log.signals])
     rec = OnlineRecognizer(chrons, signals=log.signals, dt_s=log.dt_s)
     n = len(rows)
+    every = min(HALF_HOUR_TICKS, max(1, n // 8))
     cost = np.empty(n, dtype=np.int64)
     found = []
     memory = []
@@ -88,7 +90,7 @@ def online_run(path: Path, use_tracemalloc: bool) -> dict:
         cost[i] = perf() - t0
         if new:
             found.extend(new)
-        if i % HALF_HOUR_TICKS == HALF_HOUR_TICKS - 1:
+        if i % every == every - 1:
             traced = tracemalloc.get_traced_memory()[0] / 2**20 if use_tracemalloc else None
             memory.append(((i + 1) / 40 / 60, rss_mib(), traced))
     t0 = perf()
@@ -96,7 +98,9 @@ def online_run(path: Path, use_tracemalloc: bool) -> dict:
     finish_ns = perf() - t0
     if use_tracemalloc:
         tracemalloc.stop()
-    return {"cost_ns": cost, "found": found, "memory": memory, "finish_ns": finish_ns}
+    bound = {c.name: c.max_min_duration(log.dt_s) for c in chrons}
+    late = [o for o in found if not o.tick <= o.reported_tick <= o.tick + bound[o.chronicle]]
+    return {"cost_ns": cost, "found": found, "memory": memory, "finish_ns": finish_ns, "late": late}
 
 
 def key(o) -> tuple:
@@ -164,7 +168,9 @@ def main(argv: list[str] | None = None) -> int:
     row("(c) online p99 / tick", f"{p99_us:.1f} us", "<= 2000 us", p99_us <= 2000)
     row("(c) online max / tick", f"{max_us / 1000:.1f} ms", "", None)
     row(
-        "(d) online RSS, every 30 min",
+        "(d) online RSS, every 30 min"
+        if len(frame4) >= 8 * HALF_HOUR_TICKS
+        else "(d) online RSS, 8 samples",
         " ".join(f"{r:.1f}" for r in rss) + " MiB",
         "flat",
         growth <= max(5.0, 0.05 * rss[0]) if rss else None,
@@ -183,7 +189,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     delays = [o.reported_tick - o.tick for o in online["found"] if o.reported_tick is not None]
     if delays:
-        row("online report delay", f"max {max(delays)} ticks", "<= min duration (12)", None)
+        row(
+            "online report delay",
+            f"max {max(delays)} ticks, {len(online['late'])} late",
+            "<= chronicle's min duration",
+            not online["late"],
+        )
+    row("online finish()", f"{online['finish_ns'] / 1e6:.1f} ms", "", None)
     console.print(table)
 
     counts = Table(title="occurrences found vs episodes staged")
