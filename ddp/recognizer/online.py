@@ -235,7 +235,9 @@ class OnlineRecognizer:
         self._forget(self.tick)
         out = []
         for part in self._parts:
-            if self._separator_start(part, self.tick) is not None:
+            if self._separator_start(part, self.tick) is not None and self._last_point_possible(
+                part, self.tick, self.tick - part.delay + 1
+            ):
                 out += self._recognize(part, self.tick, final=True)
         self._pending.clear()
         self._next_confirm = np.iinfo(np.int64).max
@@ -308,27 +310,36 @@ class OnlineRecognizer:
                 yield FactInterval(pred, args, start, horizon if end is None else end)
 
     def _on_events(self, t: int) -> list[Occurrence]:
-        """Recognize again the chronicles the events since the last tick may change."""
+        """Recognize again the chronicles the events since the last tick may change.
+
+        An event changes facts from some tick ``a`` on (a run's start, or the tick a run
+        closed), so only occurrences at ``a`` or later can change; when the recognition
+        point cannot lie there (its own conditions), nothing is called.
+        """
         affected, facts_changed = self._affected, self._dirty
         self._affected, self._dirty = {}, False
         self._forget(t)
         out = []
         for part in self._parts:
-            hit = facts_changed and part.uses_facts
-            if not hit:
-                latest = self._separator_start(part, t)
-                if latest is not None and not self._last_point_possible(part, t):
-                    latest = None
-                if latest is None:  # the recognition point cannot lie at t - D + 1 or later
-                    self._drop_pending(part.name)
-                    continue
-                hit = any(
-                    a < latest or c in part.last_channels
+            latest = self._separator_start(part, t)
+            if latest is None:  # the recognition point cannot lie at t - D + 1 or later
+                self._drop_pending(part.name, t - part.delay + 1)
+                continue
+            if facts_changed and part.uses_facts:
+                since = t - part.delay + 1
+            else:
+                hits = [
+                    a
                     for c, a in affected.items()
-                    if c in part.channels
-                )
-            if hit:
+                    if c in part.channels and (a < latest or c in part.last_channels)
+                ]
+                if not hits:
+                    continue
+                since = max(min(hits), t - part.delay + 1)
+            if self._last_point_possible(part, t, since):
                 out += self._recognize(part, t, final=False)
+            else:
+                self._drop_pending(part.name, since)
         return out
 
     def _separator_start(self, part: _Part, t: int) -> int | None:
@@ -351,9 +362,9 @@ class OnlineRecognizer:
             latest = e.t2 if latest is None else max(latest, e.t2)
         return latest
 
-    def _last_point_possible(self, part: _Part, t: int) -> bool:
-        """Can the recognition point lie at ``t - D + 1`` or later (its own conditions only)?"""
-        since, end = t - part.delay + 1, t + self._lookahead
+    def _last_point_possible(self, part: _Part, t: int, since: int) -> bool:
+        """Can the recognition point lie at ``since`` or later (its own conditions only)?"""
+        end = t + self._lookahead
         spans = [(since, end)]
         for c, kind in part.last_conditions:
             mine = []
@@ -380,8 +391,8 @@ class OnlineRecognizer:
                 return False
         return True
 
-    def _drop_pending(self, name: str) -> None:
-        for key in [k for k in self._pending if k[0] == name]:
+    def _drop_pending(self, name: str, since: int) -> None:
+        for key in [k for k in self._pending if k[0] == name and k[1] >= since]:
             del self._pending[key]
         self._next_confirm = min(
             (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
