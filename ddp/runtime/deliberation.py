@@ -334,10 +334,15 @@ class Deliberation:
 
     def on_finish(self, state: Any) -> None:
         ex = self.executor
+        status, reason = ex.status, ex.reason
+        if status not in ("reached", "unreachable"):
+            doing = f"; current operator {ex.operator.name}" if ex.operator is not None else ""
+            status = "not reached"
+            reason = f"the run ended at {state.time_s:.1f} s before the goal held{doing}"
         state.extras["summary"] = {
             "goal": [str(g) for g in ex.goals],
-            "goal_status": ex.status,
-            "goal_reason": ex.reason,
+            "goal_status": status,
+            "goal_reason": reason,
             "replans": ex.replans,
             "plan_seconds": [round(s, 4) for s in ex.plan_seconds],
         }

@@ -4,7 +4,7 @@
 [faults]
 door_closed = "doorb"              # a leaf closes the door (true: the goal room's door)
 door_blocked = "doorb"             # a box stands in the doorway (true: the goal room's door)
-odometry_drift = 5.0               # odometry noise x5 (dead reckoning drifts faster)
+odometry_drift = 3.0               # odometry noise x3 (true: x3; dead reckoning drifts faster)
 new_goal = "Delivered(letter2)@15" # a goal asserted from outside at 15 s (or {at, goal})
 assert_fact = "Delivered(letter1)@10"  # an external fact at 10 s (or {at, fact})
 ```
@@ -22,7 +22,7 @@ from typing import Any
 from ddp.errors import InputError
 
 FAULTS = ("door_closed", "door_blocked", "odometry_drift", "new_goal", "assert_fact")
-DEFAULT_DRIFT = 5.0
+DEFAULT_DRIFT = 3.0
 BOX_RADIUS_M = 0.3
 
 

@@ -1,0 +1,135 @@
+"""The mail-delivery mission end to end: Fast Downward, clingo (belief base and recognizer)
+and pymunk, the executor biasing behaviors. Each case states what must happen and why."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import polars as pl
+import pytest
+
+MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"
+DOOR_Y = {"doora": 3.95, "doorb": 8.45, "doorc": 12.95}  # door centres in arena.toml
+
+pytestmark = pytest.mark.scenario
+
+
+def events(run, kind: str) -> list[dict]:
+    return [e for e in run.plan_events if e["event"] == kind]
+
+
+def fact_events(run, kind: str, fact: str | None = None) -> list[dict]:
+    rows = run.facts.filter(pl.col("event") == kind)
+    if fact is not None:
+        rows = rows.filter(pl.col("fact") == fact)
+    return rows.to_dicts()
+
+
+def believed_at_end(run) -> set[str]:
+    """Facts asserted/accepted and not retracted afterwards (from facts.jsonl)."""
+    held: set[str] = set()
+    for row in run.facts.iter_rows(named=True):
+        if row["event"] in ("asserted", "accepted"):
+            held.add(row["fact"])
+        elif row["event"] == "retracted":
+            held.discard(row["fact"])
+    return held
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_mission_succeeds(ddp_run, seed):
+    run = ddp_run(MISSION, seed=seed)
+    assert run.summary["goal_status"] == "reached", run.summary
+    # the plan, and the operators in their order, each finished by its effects
+    first = events(run, "plan")[0]
+    assert first["plan"] == [
+        "go-to-door(roomb)",
+        "go-in-rm(roomb, doorb)",
+        "deliver(letter1, roomb)",
+    ]
+    assert first["planner"] == "fast-downward" and first["seconds"] > 0
+    ops = [e["operator"] for e in events(run, "operator")]
+    assert ops == first["plan"]
+    assert [e["operator"] for e in events(run, "done")] == first["plan"]
+    assert events(run, "replan") == []
+    # InRoom(roomb) recognized from the chronicle and accepted; the robot is there
+    accepted = fact_events(run, "accepted", "InRoom(roomb)")
+    assert fact_events(run, "recognized", "InRoom(roomb)") and accepted
+    t_in = accepted[0]["time"]
+    assert run.region_at(t_in) == "roomb"
+    assert run.region_at(float(run.truth["time"][-1])) == "roomb"
+    end = believed_at_end(run)
+    assert "Delivered(letter1)" in end and "Carrying(letter1)" not in end
+    assert {f for f in end if f.startswith("InRoom(")} == {"InRoom(roomb)"}
+    assert "InCorridor" not in end
+    # it got there through behaviors only: it passed doora without turning in
+    assert run.first_time_in("rooma") is None
+    go_in = events(run, "operator")[1]["time"]
+    before = run.activations.filter(pl.col("time") < go_in)
+    assert before["TurnToDoor"].max() < 0.5, "go-to-door keeps the robot from turning in"
+    passed = run.truth.filter((pl.col("time") < go_in) & (pl.col("y") > DOOR_Y["doora"] + 0.5))
+    assert passed.height > 0
+    assert run.longest_contact_s() < 1.0
+
+
+def test_goal_reached_on_the_way_skips_the_rest(ddp_run):
+    """The addressee meets the robot in the corridor and takes the letter (an external
+    fact at 12 s, the paper's opportunistic delivery): the remaining operators are skipped."""
+    run = ddp_run(MISSION, seed=0, faults={"assert_fact": "Delivered(letter1)@12"})
+    skipped = [e["operator"] for e in events(run, "skip")]
+    assert skipped == ["go-to-door(roomb)", "go-in-rm(roomb, doorb)", "deliver(letter1, roomb)"]
+    (reached,) = events(run, "goal_reached")
+    assert 12.0 <= reached["time"] < 12.1
+    assert run.summary["goal_status"] == "reached"
+    assert run.first_time_in("roomb") is None  # it never had to go there
+
+
+@pytest.mark.parametrize("fault", ["door_closed", "door_blocked"])
+def test_impassable_door_makes_the_goal_unreachable(ddp_run, fault):
+    run = ddp_run(MISSION, seed=0, seconds=150, faults={fault: "doorb"})
+    assert run.first_time_in("roomb") is None
+    assert fact_events(run, "asserted", "Blocked(doorb)"), "the failure is believed"
+    assert events(run, "replan"), "the failed operator leads to replanning"
+    (unreachable,) = events(run, "goal_unreachable")
+    assert "unsolvable" in unreachable["reason"] and "Blocked(doorb)" in unreachable["reason"]
+    assert run.summary["goal_status"] == "unreachable"
+    assert run.status == "stopped"
+    assert run.longest_contact_s() < 2.0
+
+
+def test_moderate_odometry_drift_stays_within_localization_tolerance(ddp_run):
+    run = ddp_run(MISSION, seed=1, faults={"odometry_drift": 3.0})
+    assert run.summary["goal_status"] == "reached"
+    assert run.region_at(float(run.truth["time"][-1])) == "roomb"
+    drift = (run.truth["x"] - run.truth["odom_x"]).abs().max()
+    assert drift > 0.05  # the drift is real
+
+
+def test_large_odometry_drift_ends_in_a_clear_failure(ddp_run):
+    run = ddp_run(MISSION, seed=0, seconds=110, faults={"odometry_drift": 8.0})
+    replans = events(run, "replan")
+    assert replans and replans[0]["reason"].startswith("time-out: go-to-door(roomb)")
+    assert run.summary["goal_status"] == "not reached"
+    assert "before the goal held" in run.summary["goal_reason"]
+    assert run.longest_contact_s() < 2.0
+
+
+def test_new_goal_mid_run_replans_and_is_reached(ddp_run):
+    run = ddp_run(MISSION, seed=0, faults={"new_goal": "Delivered(letter2)@10"})
+    (replan,) = events(run, "replan")
+    assert replan["reason"] == "new goal Delivered(letter2)" and 10.0 <= replan["time"] < 10.1
+    plans = events(run, "plan")
+    assert len(plans) == 2 and "deliver(letter2, roomb)" in plans[1]["plan"]
+    assert plans[1]["goal"] == ["Delivered(letter1)", "Delivered(letter2)"]
+    assert run.summary["goal_status"] == "reached"
+    assert {"Delivered(letter1)", "Delivered(letter2)"} <= believed_at_end(run)
+
+
+def test_unplugged_deliberation_still_runs_safely(ddp_run):
+    run = ddp_run(MISSION, seed=0, seconds=60, skip_sections=("deliberation", "faults"))
+    assert run.plan_events == []
+    assert "goal_status" not in run.summary
+    assert run.longest_contact_s() < 1.0
+    assert run.status == "completed"
+    # without advice the behaviors take the first wide door, as in Example 1
+    assert run.first_time_in("rooma") is not None
