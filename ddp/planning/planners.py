@@ -4,8 +4,9 @@ Any one-shot planner unified-planning finds can be named (``fast-downward`` by d
 ``pyperplan``, ...). Planners that cannot handle universal effects or negative
 preconditions get the problem compiled by unified-planning first and the plan mapped back. Planners without a timeout
 of their own (pyperplan runs in-process) are run in a forked child that is killed at the
-deadline. Every plan is checked by unified-planning's ``PlanValidator`` against the
-original problem before it is returned.
+deadline. Detours (a move the next move makes pointless) are dropped. Every plan is
+checked by unified-planning's ``PlanValidator`` against the original problem before it
+is returned.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ddp.planning.detours import without_detours
 from ddp.planning.pddl_files import quiet_environment, read_problem
 from ddp.planning.result import ERROR, SOLVED, TIMEOUT, UNSOLVABLE, UNSUPPORTED, PlanResult
 
@@ -88,7 +90,10 @@ def plan_problem(
         return PlanResult(status, planner, [], time.perf_counter() - start, message)
     if back is not None:
         found = found.replace_action_instances(back)
-    valid, why = _validate(problem, found)
+    shorter = without_detours(found)
+    if shorter is not found and _validate(problem, shorter)[0]:
+        found = shorter
+    valid, why = (True, "") if found is shorter else _validate(problem, found)
     if not valid:
         return PlanResult(
             ERROR, planner, [], time.perf_counter() - start, f"plan failed validation: {why}"

@@ -97,3 +97,31 @@ def test_generator_is_deterministic_and_seeded():
         assert here != there
     with pytest.raises(ValueError):
         office_problem(1)
+
+
+def test_only_go_to_door_is_self_overwriting():
+    from ddp.planning.detours import self_overwriting
+
+    domain = read_domain(OFFICE_DOMAIN)
+    assert {a.name for a in domain.actions if self_overwriting(a)} == {"go-to-door"}
+
+
+@pytest.mark.parametrize("rooms", [5, 20])
+def test_plans_have_no_detours_between_doors(rooms):
+    from ddp.planning import plan
+
+    actions = plan(OFFICE_DOMAIN, office_problem_file(rooms)).actions
+    schemas = [a.split()[0] for a in actions]
+    assert all(not (a == b == "(go-to-door") for a, b in zip(schemas, schemas[1:], strict=False)), (
+        actions
+    )
+
+
+def test_detour_is_dropped_and_the_rest_kept():
+    from ddp.planning.detours import without_detours
+    from ddp.planning.planners import plan_from_pddl
+
+    problem = read_problem(OFFICE_DOMAIN, office_problem_file(2))
+    steps = ["(go-to-door roomb)", "(go-to-door rooma)", "(go-in-rm rooma)"]
+    shorter = without_detours(plan_from_pddl(problem, steps))
+    assert [str(a) for a in shorter.actions] == ["go-to-door(rooma)", "go-in-rm(rooma)"]
