@@ -60,8 +60,18 @@ class Source:
         return cls("chronicle", detail)
 
     @classmethod
-    def from_occurrence(cls, occurrence: Any, gestalts: list[str] | None = None) -> Source:
-        """The source of a recognizer ``Occurrence`` (points in ticks and in seconds)."""
+    def from_occurrence(
+        cls, occurrence: Any, gestalts: list[str] | None = None, chronicles: Any = None
+    ) -> Source:
+        """The source of a recognizer ``Occurrence`` (points in ticks and in seconds).
+
+        The gestalts' text comes from ``gestalts`` or, given the ``ChronicleSet``, from the
+        chronicle's definition, e.g. ``[t3, t4] rise(GoThruDoor), hi(CloseToDoor)``.
+        """
+        if gestalts is None and chronicles is not None:
+            for chronicle in getattr(chronicles, "chronicles", chronicles):
+                if getattr(chronicle, "name", None) == occurrence.chronicle:
+                    gestalts = gestalt_texts(chronicle)
         dt_s = occurrence.time / occurrence.tick if occurrence.tick else None
         points = dict(occurrence.points)
         times = {k: round(v * dt_s, 6) for k, v in points.items()} if dt_s else {}
@@ -108,6 +118,15 @@ class Source:
         if self.kind == "domain":
             return "the planning problem's initial state"
         return self.kind + (f" {dict(d)}" if d else "")
+
+
+def gestalt_texts(chronicle: Any) -> list[str]:
+    """A recognizer chronicle's gestalts as text, ``[t4, t] fall(GoThruDoor)``."""
+    texts = []
+    for gestalt in chronicle.gestalts:
+        items = ", ".join(f"{item.kind}({item.signal})" for item in gestalt.items)
+        texts.append(f"[{gestalt.start}, {gestalt.end}] {items}")
+    return texts
 
 
 @dataclass(frozen=True)
