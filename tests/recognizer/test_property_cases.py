@@ -92,6 +92,26 @@ CASES = {
         chron(["a", "t"], [(0, 1, (("rise", "A"), ("fall", "B")))]),
         [(5, 5)],
     ),
+    # Found by the online property test: the online recognizer must keep p1's H run of A
+    # (ended at 5) until the fall of B completes at 19 — nothing bounds p1 - t.
+    "online_keeps_runs_without_bound": (
+        {
+            "A": [0, 0, 0.05, 0.05, 0.7, 0.7] + [0.0] * 7 + [0.05] * 3 + [0.0] * 10,
+            "B": [0.99, 0.98, 0.96, 0.95, 0.94, 0.92, 0.91, 0.9, 0.7, 0.64, 0.58, 0.52, 0.47]
+            + [0.41, 0.35, 0.29, 0.23, 0.18, 0.12, 0.06, 0, 0, 0, 0, 0, 0],
+        },
+        {"A": ref.Params(0.6, 0.1, 1, 1, 0.0), "B": ref.Params(0.6, 0.1, 1, 1, 0.0)},
+        chron(
+            ["p0", "p1", "p2", "t"],
+            [
+                (0, 1, (("hi", "A"),)),
+                (1, 2, (("hi", "B"),)),
+                (2, 3, (("lo", "A"),)),
+                (1, 3, (("fall", "B"),)),
+            ],
+        ),
+        [(19, 19)],
+    ),
 }
 
 
