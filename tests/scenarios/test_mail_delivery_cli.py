@@ -62,9 +62,9 @@ def test_bad_deliberation_section_is_reported_at_its_line(tmp_path, capsys):
     folder.mkdir()
     for p in MISSION.iterdir():
         (folder / p.name).write_bytes(p.read_bytes())
-    domains = (MISSION / "../../domains").resolve()
-    text = (MISSION / "scenario.toml").read_text().replace("../../domains", str(domains))
-    text = text.replace(f'influence = "{domains}', 'influence = "../nowhere')
+    root = MISSION.parents[1]  # the copy's paths up to the project become absolute
+    text = (MISSION / "scenario.toml").read_text().replace('"../../', f'"{root}/')
+    text = text.replace(f'influence = "{root}/domains', 'influence = "../nowhere')
     (folder / "scenario.toml").write_text(text)
     line = next(i for i, t in enumerate(text.splitlines(), 1) if t.startswith("influence"))
     rc = main(["run", str(folder), "--no-plots", "--out", str(tmp_path / "run")])
