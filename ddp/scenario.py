@@ -245,38 +245,46 @@ def build(
         if scenario.section(section) is not None and section not in skip_sections:
             arena, noise = getattr(importlib.import_module(module), func)(scenario, arena, noise)
     world = World(arena, seed=seed, noise=noise, start=start or scenario.start)
-    factory = _import(scenario, f"{scenario.behaviors_module}:{scenario.behaviors_factory}")
-    perception = None
-    if scenario.perception:
-        perception_cls = _import(scenario, scenario.perception)
-        perception = perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
     try:
-        engine = Engine(factory(**scenario.behavior_params), perception, dt_s=world.dt_s)
-    except BehaviorDefinitionError as exc:
-        line, col = scenario.key_location("behaviors")
-        raise InputError(scenario.path, f"behaviors: {exc}", line, col) from None
-    run_dir.mkdir(parents=True, exist_ok=True)
-    recorder = (
-        Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms]) if record else None
-    )
-    events = EventLog(run_dir / "facts.jsonl")
-    loop = ClosedLoop(
-        world, engine, recorder, events=events, run_dir=run_dir, scenario=scenario, clock=clock
-    )
-    loop.state.on_event = on_event
-    parts = Parts(scenario, world, engine, loop, run_dir)
-    if recognize and scenario.chronicles:
-        from ddp.runtime.recognition_hook import RecognitionHook
+        factory = _import(scenario, f"{scenario.behaviors_module}:{scenario.behaviors_factory}")
+        perception = None
+        if scenario.perception:
+            perception_cls = _import(scenario, scenario.perception)
+            perception = perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
+        try:
+            engine = Engine(factory(**scenario.behavior_params), perception, dt_s=world.dt_s)
+        except BehaviorDefinitionError as exc:
+            line, col = scenario.key_location("behaviors")
+            raise InputError(scenario.path, f"behaviors: {exc}", line, col) from None
+        run_dir.mkdir(parents=True, exist_ok=True)
+        recorder = (
+            Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms])
+            if record
+            else None
+        )
+        events = EventLog(run_dir / "facts.jsonl")
+        loop = ClosedLoop(
+            world, engine, recorder, events=events, run_dir=run_dir, scenario=scenario, clock=clock
+        )
+        loop.state.on_event = on_event
+        parts = Parts(scenario, world, engine, loop, run_dir)
+        if recognize and scenario.chronicles:
+            from ddp.runtime.recognition_hook import RecognitionHook
 
-        parts.recognition = RecognitionHook(scenario.chronicles, engine.behavior_names, world.dt_s)
-        loop.add_hook(parts.recognition)
-    for section, (module, func) in SECTION_HOOKS.items():
-        if scenario.section(section) is not None and section not in skip_sections:
-            make = getattr(importlib.import_module(module), func)
-            for hook in make(scenario, loop):
-                loop.add_hook(hook)
-    for hook in hooks:
-        loop.add_hook(hook)
+            parts.recognition = RecognitionHook(
+                scenario.chronicles, engine.behavior_names, world.dt_s
+            )
+            loop.add_hook(parts.recognition)
+        for section, (module, func) in SECTION_HOOKS.items():
+            if scenario.section(section) is not None and section not in skip_sections:
+                make = getattr(importlib.import_module(module), func)
+                for hook in make(scenario, loop):
+                    loop.add_hook(hook)
+        for hook in hooks:
+            loop.add_hook(hook)
+    except BaseException:
+        world.close()
+        raise
     return parts
 
 

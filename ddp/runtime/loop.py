@@ -129,7 +129,18 @@ class ClosedLoop:
         self.hooks.append(hook)
 
     def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> LoopResult:
-        """Run for ``seconds`` of simulated time (or until a hook requests a stop)."""
+        """Run for ``seconds`` of simulated time (or until a hook requests a stop).
+
+        Ctrl-C ends the run cleanly (status "interrupted"); any other error closes the
+        world (see ``World.close``) and propagates, after hooks and recorder are finished.
+        """
+        try:
+            return self._run(seconds, progress)
+        except Exception:
+            self.world.close()
+            raise
+
+    def _run(self, seconds: float, progress: Callable[[int, int], None] | None) -> LoopResult:
         n = round(seconds / self.world.dt_s)
         st = self.state
         world, engine, rec = self.world, self.engine, self.recorder

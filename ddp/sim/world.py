@@ -190,6 +190,23 @@ class World:
                 1,
             )
 
+    def close(self) -> None:
+        """Empty the pymunk space now. pymunk frees a space through Python callbacks; if
+        that happens during interpreter shutdown (a World kept alive by an exception's
+        traceback) it crashes, so a failed set-up closes its world explicitly."""
+        space = self.space
+        if space.shapes or space.bodies:
+            space.remove(*space.shapes, *space.bodies)
+        from pymunk._chipmunk import ffi
+
+        for obj in (self.body, space.static_body, space):
+            handle = getattr(obj, "_body", None) or getattr(obj, "_space", None)
+            if handle is not None:
+                try:
+                    ffi.release(handle)  # run pymunk's free function now, not at exit
+                except (TypeError, ValueError):
+                    continue  # not a releasable handle (another pymunk version): leave it
+
     # -- stepping ----------------------------------------------------------------------
     def step(self, command: Command) -> None:
         """Apply a rate-limited (v, ω) command for one tick and advance the physics."""

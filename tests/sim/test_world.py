@@ -149,3 +149,19 @@ def test_closed_door_blocks_the_opening():
     w.body.angle = math.pi
     run(w, Command(0.4, 0.0), 4.0)
     assert w.truth().region == "corridor" and w.truth().contact
+
+
+def test_close_empties_the_space_so_a_late_free_cannot_crash():
+    import subprocess
+    import sys
+
+    code = (
+        "import builtins\n"
+        "from ddp.sim.arena import load_arena\n"
+        "from ddp.sim.world import World\n"
+        f"w = World(load_arena({str(EXAMPLE)!r}))\n"
+        "w.close()\n"
+        "builtins.kept = [w, w.space]  # alive until interpreter shutdown\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0 and "extern" not in done.stderr, done.stderr
