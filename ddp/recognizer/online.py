@@ -31,6 +31,7 @@ from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, M
 
 DEFAULT_HORIZON_S = 600.0
+_NEVER = np.iinfo(np.int64).max
 
 
 @dataclass
@@ -165,8 +166,9 @@ class OnlineRecognizer:
         self._raw_start = np.zeros(k, dtype=np.int64)
         self._valid_at = np.full(k, -1, dtype=np.int64)
         self._prev = np.zeros(k)
-        self._runmax = np.zeros(k)
-        self._runmin = np.zeros(k)
+        self._up_floor = np.zeros(k)  # running max since the last valid run, minus tol
+        self._dn_ceil = np.zeros(k)  # running min since the last valid run, plus tol
+        self._next_valid = _NEVER
         self._ok_up = np.zeros(k, dtype=bool)
         self._ok_dn = np.zeros(k, dtype=bool)
         self._snap_up = np.zeros(k, dtype=bool)
@@ -205,22 +207,26 @@ class OnlineRecognizer:
         """One tick's row (aligned with ``signals``); the occurrences now certain."""
         t = self.tick = self.tick + 1
         x = np.asarray(values, dtype=np.float64)[self._cols]
-        lev = np.where(x >= self._hi, H, np.where(x <= self._lo, L, M)).astype(np.int8)
+        lev = (x >= self._hi).view(np.int8) - (x <= self._lo).view(np.int8)
         changed = lev != self._raw
-        if changed.any():
+        any_change = changed.any()
+        if any_change:
             self._changes(np.flatnonzero(changed), lev, t)
-        # running max/min since the last valid run ended: the edges' monotonicity
-        self._ok_up &= x >= self._runmax - self._tol
-        self._ok_dn &= x <= self._runmin + self._tol
-        np.maximum(self._runmax, x, out=self._runmax)
-        np.minimum(self._runmin, x, out=self._runmin)
-        if changed.any():
+        # running max/min since the last valid run ended, less/plus tol: edge monotonicity
+        self._ok_up &= x >= self._up_floor
+        self._ok_dn &= x <= self._dn_ceil
+        np.maximum(self._up_floor, x - self._tol, out=self._up_floor)
+        np.minimum(self._dn_ceil, x + self._tol, out=self._dn_ceil)
+        if any_change:
             self._snap_up[changed] = self._ok_up[changed]
             self._snap_dn[changed] = self._ok_dn[changed]
         self._prev = x
-        now_valid = self._valid_at == t
-        if now_valid.any():
-            self._validate(np.flatnonzero(now_valid), t)
+        if t >= self._next_valid:
+            now_valid = self._valid_at == t
+            if now_valid.any():
+                self._validate(np.flatnonzero(now_valid), t)
+            pending = self._valid_at[self._valid_at > t]
+            self._next_valid = int(pending.min()) if pending.size else _NEVER
         out: list[Occurrence] = []
         if self._affected or self._dirty:
             out = self._on_events(t)
@@ -251,13 +257,16 @@ class OnlineRecognizer:
                 run.end = t - 1
                 self._open[c] = None
                 self._last_valid[c] = run
-                self._runmax[c] = self._runmin[c] = self._prev[c]
+                self._up_floor[c] = self._prev[c] - self._tol[c]
+                self._dn_ceil[c] = self._prev[c] + self._tol[c]
                 self._ok_up[c] = self._ok_dn[c] = True
                 self._affected[c] = min(self._affected.get(c, t), t)
             level = int(lev[c])
             self._raw[c] = level
             self._raw_start[c] = t
             self._valid_at[c] = t + self._min[level][c] - 1 if level != M else -1
+            if level != M:
+                self._next_valid = min(self._next_valid, int(self._valid_at[c]))
 
     def _validate(self, chans: np.ndarray, t: int) -> None:
         for c in chans.tolist():
