@@ -55,17 +55,18 @@ def rss_mib() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def offline_seconds(path: Path, repeats: int) -> tuple[list[float], list]:
-    """Wall times of read + load + recognize, and the occurrences of the last run."""
-    times, occs = [], []
+def offline_seconds(path: Path, repeats: int) -> tuple[list[float], list[float], list]:
+    """Wall and CPU times of read + load + recognize, and the occurrences of the last run."""
+    times, cpu, occs = [], [], []
     for _ in range(repeats):
         gc.collect()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         log = read_log(path)
         chrons = load_chronicles(CHRONICLES)
         occs = recognize(log, chrons)
         times.append(time.perf_counter() - t0)
-    return times, occs
+        cpu.append(time.process_time() - c0)
+    return times, cpu, occs
 
 
 def online_run(path: Path, use_tracemalloc: bool) -> dict:
@@ -83,6 +84,7 @@ def online_run(path: Path, use_tracemalloc: bool) -> dict:
     if use_tracemalloc:
         tracemalloc.start()
     perf = time.perf_counter_ns
+    cpu0 = time.process_time()
     for i in range(n):
         row = rows[i]
         t0 = perf()
@@ -93,6 +95,7 @@ def online_run(path: Path, use_tracemalloc: bool) -> dict:
         if i % every == every - 1:
             traced = tracemalloc.get_traced_memory()[0] / 2**20 if use_tracemalloc else None
             memory.append(((i + 1) / 40 / 60, rss_mib(), traced))
+    cpu_per_tick = (time.process_time() - cpu0) / n
     t0 = perf()
     found.extend(rec.finish())
     finish_ns = perf() - t0
@@ -100,7 +103,14 @@ def online_run(path: Path, use_tracemalloc: bool) -> dict:
         tracemalloc.stop()
     bound = {c.name: c.max_min_duration(log.dt_s) for c in chrons}
     late = [o for o in found if not o.tick <= o.reported_tick <= o.tick + bound[o.chronicle]]
-    return {"cost_ns": cost, "found": found, "memory": memory, "finish_ns": finish_ns, "late": late}
+    return {
+        "cost_ns": cost,
+        "found": found,
+        "memory": memory,
+        "finish_ns": finish_ns,
+        "late": late,
+        "cpu_per_tick": cpu_per_tick,
+    }
 
 
 def key(o) -> tuple:
@@ -131,8 +141,8 @@ def main(argv: list[str] | None = None) -> int:
         write_log(generate(0.05, args.seed + 2)[0], warm)
         offline_seconds(warm, 1)  # start-up: imports, clingo, caches
 
-        t1, occs = offline_seconds(base, repeats)
-        t4, occs4 = offline_seconds(long_, repeats)
+        t1, c1, occs = offline_seconds(base, repeats)
+        t4, c4, occs4 = offline_seconds(long_, repeats)
         online = online_run(long_, args.tracemalloc)
 
     ticks = len(frame)
@@ -158,13 +168,16 @@ def main(argv: list[str] | None = None) -> int:
         f"<= {target_1:.2f} s",
         one <= target_1,
     )
+    row("    CPU time, base log", f"{min(c1):.3f} s", "", None)
     row(
         "(b) offline, 4x log",
         f"{four:.3f} s = {four / one:.2f}x",
         "<= 4.4x",
         four / one <= 4.4,
     )
+    row("    CPU time, 4x log", f"{min(c4):.3f} s = {min(c4) / min(c1):.2f}x", "", None)
     row("(c) online mean / tick", f"{mean_us:.1f} us", "<= 20 us", mean_us <= 20)
+    row("    CPU time / tick (loop)", f"{online['cpu_per_tick'] * 1e6:.1f} us", "", None)
     row("(c) online p99 / tick", f"{p99_us:.1f} us", "<= 2000 us", p99_us <= 2000)
     row("(c) online max / tick", f"{max_us / 1000:.1f} ms", "", None)
     row(
@@ -211,6 +224,10 @@ def main(argv: list[str] | None = None) -> int:
         )
     console.print(counts)
     console.print(f"staged (base): {dict(staged)}")
+    load = os.getloadavg()
+    console.print(
+        f"load average at the end: {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores"
+    )
     return 0
 
 
