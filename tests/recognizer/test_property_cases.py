@@ -174,3 +174,64 @@ def test_missing_signal_is_named():
         rec.recognize(frame_of(case), chronicles)
     with pytest.raises(InputError, match="Nope"):
         rec.OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
+
+
+# ---------------------------------------------------------------------- signal parameters
+
+BODY = "chronicle {name}\n  points a < t\n  [a, t] hi(A), lo(B)\nend\n"
+
+
+def params_of(text: str, name: str = "X", dt_s: float = 0.025) -> dict[str, tuple]:
+    c = load_text(text + BODY.format(name=name))[name]
+    return {
+        s: (p.hi, p.lo, p.min_hi, p.min_lo, p.tol)
+        for s in ("A", "B")
+        for p in [c.tick_params(s, dt_s)]
+    }
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_default_parameters():
+    assert params_of("") == {"A": (0.8, 0.2, 1, 1, 0.05), "B": (0.8, 0.2, 1, 1, 0.05)}
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_default_applies_first_whatever_its_place():
+    got = params_of("signal A hi=0.7\nsignal default hi=0.9 min=0.1s\n")
+    assert got == {"A": (0.7, 0.2, 4, 4, 0.05), "B": (0.9, 0.2, 4, 4, 0.05)}
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_later_statements_override_key_by_key():
+    got = params_of("signal A min=0.1s tol=0.1\nsignal A min_hi=50ms\nsignal B min_lo=50ms\n")
+    assert got["A"] == (0.8, 0.2, 2, 4, 0.1)
+    assert got["B"] == (0.8, 0.2, 1, 2, 0.05)
+    got = params_of("signal A min_hi=50ms\nsignal A min=0.1s\n")
+    assert got["A"][2:4] == (4, 4)
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_minimum_durations_are_at_least_one_tick():
+    assert params_of("signal A min=5ms\n")["A"][2:4] == (1, 1)
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_signal_statements_apply_to_their_own_file_only(tmp_path):
+    one, two = tmp_path / "one.chr", tmp_path / "two.chr"
+    one.write_text("signal A hi=0.6\n" + BODY.format(name="One"))
+    two.write_text(BODY.format(name="Two"))
+    chronicles = rec.load_chronicles([one, two])
+    assert chronicles["One"].tick_params("A", 0.025).hi == 0.6
+    assert chronicles["Two"].tick_params("A", 0.025).hi == 0.8
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_chronicle_names_are_unique_across_files(tmp_path):
+    from ddp.errors import InputError
+
+    one, two = tmp_path / "one.chr", tmp_path / "two.chr"
+    one.write_text(BODY.format(name="Same"))
+    two.write_text("\n" + BODY.format(name="Same"))
+    with pytest.raises(InputError) as exc:
+        rec.load_chronicles([one, two])
+    assert "Same" in str(exc.value)
