@@ -148,8 +148,9 @@ class OnlineRecognizer:
         self._tol = np.array([ch.params.tol for ch in chans])
         self._min = {H: [ch.params.min_hi for ch in chans], L: [ch.params.min_lo for ch in chans]}
         self._delay = {cc.name: cc.max_min_duration for cc in self.program.chronicles}
-        index = {(ch.signal, ch.params): i for i, ch in enumerate(chans)}
+        index = self._index = {(ch.signal, ch.params): i for i, ch in enumerate(chans)}
         self._parts = [_Part.of(cc, index, dt_s) for cc in self.program.chronicles]
+        self._joint: dict[tuple[str, ...], tuple[Program, dict[int, str]]] = {}
         n_points = max((len(cc.points) for cc in self.program.chronicles), default=2)
         bound_sum = max(
             (sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0
@@ -185,7 +186,6 @@ class OnlineRecognizer:
         self._next_confirm = np.iinfo(np.int64).max
         self._reported: dict[tuple, int] = {}
         self.calls = 0
-        self.calls_by: dict[str, int] = {}
 
     # ------------------------------------------------------------------ belief-base facts
     def assert_fact(self, predicate: str, args: tuple[str, ...], start_tick: int) -> None:
@@ -239,12 +239,13 @@ class OnlineRecognizer:
         if self.tick < 0:
             return []
         self._forget(self.tick)
-        out = []
-        for part in self._parts:
-            if self._separator_start(part, self.tick) is not None and self._last_point_possible(
-                part, self.tick, self.tick - part.delay + 1
-            ):
-                out += self._recognize(part, self.tick, final=True)
+        due = [
+            part
+            for part in self._parts
+            if self._separator_start(part, self.tick) is not None
+            and self._last_point_possible(part, self.tick, self.tick - part.delay + 1)
+        ]
+        out = self._recognize(due, self.tick, final=True)
         self._pending.clear()
         self._next_confirm = np.iinfo(np.int64).max
         return out
@@ -298,9 +299,9 @@ class OnlineRecognizer:
         for key in [k for k, tick in self._reported.items() if tick < old]:
             del self._reported[key]
 
-    def _channel_facts(self, horizon: int, part: _Part) -> dict[str, ChannelFacts]:
+    def _channel_facts(self, horizon: int, names: dict[int, str]) -> dict[str, ChannelFacts]:
         out = {}
-        for c, name in part.channel_names.items():
+        for c, name in names.items():
             hi, lo, rise, fall = [], [], [], []
             for r in self._runs[c]:
                 (hi if r.level == H else lo).append(
@@ -328,7 +329,7 @@ class OnlineRecognizer:
         affected, facts_changed = self._affected, self._dirty
         self._affected, self._dirty = {}, False
         self._forget(t)
-        out = []
+        due: list[_Part] = []
         for part in self._parts:
             latest = self._separator_start(part, t)
             if latest is None:  # the recognition point cannot lie at t - D + 1 or later
@@ -346,10 +347,10 @@ class OnlineRecognizer:
                     continue
                 since = max(min(hits), t - part.delay + 1)
             if self._last_point_possible(part, t, since):
-                out += self._recognize(part, t, final=False)
+                due.append(part)
             else:
                 self._drop_pending(part.name, since)
-        return out
+        return self._recognize(due, t, final=False)
 
     def _separator_start(self, part: _Part, t: int) -> int | None:
         """Start of the latest separator interval the recognition point may still lie in.
@@ -407,31 +408,49 @@ class OnlineRecognizer:
             (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
         )
 
-    def _recognize(self, part: _Part, t: int, final: bool) -> list[Occurrence]:
+    def _recognize(self, parts: list[_Part], t: int, final: bool) -> list[Occurrence]:
+        """One clingo call for the chronicles ``parts`` (their rules share one grounding)."""
+        if not parts:
+            return []
+        program, names = self._joint_program(parts)
         horizon = t if final else t + self._lookahead
+        uses_facts = any(p.uses_facts for p in parts)
         text = qualitative_facts(
-            self._channel_facts(horizon, part),
+            self._channel_facts(horizon, names),
             horizon + 1,
-            self._fact_intervals(horizon) if part.uses_facts else (),
+            self._fact_intervals(horizon) if uses_facts else (),
         )
         self.calls += 1
-        self.calls_by[part.name] = self.calls_by.get(part.name, 0) + 1
-        occs = to_occurrences(part.program, solve(part.program, text, unrolled=False), self.dt_s)
-        for key in [k for k in self._pending if k[0] == part.name]:
+        occs = to_occurrences(program, solve(program, text, unrolled=False), self.dt_s)
+        called = {p.name: p for p in parts}
+        for key in [k for k in self._pending if k[0] in called]:
             del self._pending[key]
         out = []
         for o in occs:
+            delay = called[o.chronicle].delay
             key = (o.chronicle, o.tick, o.fact_args)
-            if key in self._reported or o.tick < t - part.delay + 1:
+            if key in self._reported or o.tick < t - delay + 1:
                 continue
-            if final or o.tick + part.delay - 1 <= t:
+            if final or o.tick + delay - 1 <= t:
                 out.append(self._report(key, o, t))
             else:
-                self._pending[key] = (o.tick + part.delay - 1, o)
-        self._next_confirm = min(
-            (c for c, _ in self._pending.values()), default=np.iinfo(np.int64).max
-        )
+                self._pending[key] = (o.tick + delay - 1, o)
+        self._next_confirm = min((c for c, _ in self._pending.values()), default=_NEVER)
         return out
+
+    def _joint_program(self, parts: list[_Part]) -> tuple[Program, dict[int, str]]:
+        """The program of several chronicles (cached) and its channel names by index."""
+        key = tuple(p.name for p in parts)
+        hit = self._joint.get(key)
+        if hit is None:
+            if len(parts) == 1:
+                hit = (parts[0].program, parts[0].channel_names)
+            else:
+                chronicles = ChronicleSet(tuple(self.chronicles[n] for n in key))
+                program = compile_chronicles(chronicles, self.dt_s)
+                hit = (program, {self._index[(ch.signal, ch.params)]: ch.name for ch in program.channels})
+            self._joint[key] = hit
+        return hit
 
     def _confirm(self, t: int) -> list[Occurrence]:
         out = []
