@@ -10,7 +10,10 @@ engine's influence (``state.engine.set_influence``), emit events to ``facts.json
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterable
+import signal
+import threading
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -102,6 +105,28 @@ class LoopResult:
 
 
 PHASES = ("physics", "laser", "engine", "recording", "hooks")
+INTERRUPTED = "interrupted"
+
+
+@contextmanager
+def _graceful_interrupts(state: LoopState) -> Iterator[None]:
+    """Ctrl-C (SIGINT) and SIGTERM end the run after the current tick instead of raising
+    in the middle of it (e.g. inside clingo); a second Ctrl-C raises KeyboardInterrupt."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum: int, frame: Any) -> None:
+        if state.stop_reason == INTERRUPTED and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        state.stop_reason = INTERRUPTED
+
+    old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 class ClosedLoop:
@@ -134,11 +159,12 @@ class ClosedLoop:
         Ctrl-C ends the run cleanly (status "interrupted"); any other error closes the
         world (see ``World.close``) and propagates, after hooks and recorder are finished.
         """
-        try:
-            return self._run(seconds, progress)
-        except Exception:
-            self.world.close()
-            raise
+        with _graceful_interrupts(self.state):
+            try:
+                return self._run(seconds, progress)
+            except Exception:
+                self.world.close()
+                raise
 
     def _run(self, seconds: float, progress: Callable[[int, int], None] | None) -> LoopResult:
         n = round(seconds / self.world.dt_s)
@@ -194,7 +220,7 @@ class ClosedLoop:
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if st.stop_reason is not None:
-                    status = "stopped"
+                    status = "interrupted" if st.stop_reason == INTERRUPTED else "stopped"
                     break
         except KeyboardInterrupt:
             status = "interrupted"

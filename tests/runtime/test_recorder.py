@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import polars as pl
+import pytest
 
 from ddp.runtime.recorder import Recorder, read_stream
 from ddp.sim.world import Pose, Truth
@@ -53,7 +54,8 @@ def test_killed_run_leaves_a_readable_stream(tmp_path):
     assert truth.num_rows == table.num_rows
 
 
-def test_interrupted_cli_run_keeps_every_tick(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_interrupted_cli_run_keeps_every_tick(tmp_path, sig):
     run_dir = tmp_path / "run"
     proc = subprocess.Popen(
         [
@@ -75,7 +77,7 @@ def test_interrupted_cli_run_keeps_every_tick(tmp_path):
         _wait_for(run_dir / "activations.arrows", 5_000)
         time.sleep(0.3)
     finally:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err.decode()
     meta = json.loads((run_dir / "run.json").read_text())
