@@ -51,6 +51,8 @@ def read_log(path: str | Path) -> ActivationLog:
     if not path.exists():
         raise InputError(path, "no such file")
     suffix = path.suffix.lower()
+    if path.is_file() and path.stat().st_size == 0:
+        raise InputError(path, "empty file: no header, no data")
     if suffix not in SUFFIXES:
         raise InputError(
             path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})"
