@@ -64,12 +64,12 @@ def history(draw: st.DrawFn, n_ticks: int) -> np.ndarray:
 
 
 @st.composite
-def params(draw: st.DrawFn) -> Params:
+def params(draw: st.DrawFn, max_min: int = 3) -> Params:
     return Params(
         hi=draw(st.sampled_from((0.6, 0.7, 0.8, 0.9))),
         lo=draw(st.sampled_from((0.1, 0.2, 0.3, 0.4))),
-        min_hi=draw(st.integers(1, 3)),
-        min_lo=draw(st.integers(1, 3)),
+        min_hi=draw(st.integers(1, max_min)),
+        min_lo=draw(st.integers(1, max_min)),
         tol=draw(st.sampled_from((0.0, 0.02, 0.05, 0.1))),
     )
 
@@ -105,13 +105,17 @@ def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> 
 
 @st.composite
 def cases(
-    draw: st.DrawFn, min_ticks: int = 10, max_ticks: int = 40, max_chronicles: int = 2
+    draw: st.DrawFn,
+    min_ticks: int = 10,
+    max_ticks: int = 40,
+    max_chronicles: int = 2,
+    max_min: int = 3,
 ) -> Case:
     n_ticks = draw(st.integers(min_ticks, max_ticks))
     n_signals = draw(st.integers(1, 3))
     signals = [f"Sig{k}" for k in range(n_signals)]
     data = {s: draw(history(n_ticks)) for s in signals}
-    prm = {s: draw(params()) for s in signals}
+    prm = {s: draw(params(max_min)) for s in signals}
     n_chrons = draw(st.integers(1, max_chronicles))
     chrons = tuple(draw(chronicle(signals, f"C{k}", n_ticks)) for k in range(n_chrons))
     return Case(data, prm, chrons)

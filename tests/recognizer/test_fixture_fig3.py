@@ -195,3 +195,54 @@ def test_paper_gestalt_statement_recognizer(data, a, c, holds):
     p = TickParams(0.8, 0.2, 3, 3, 0.05)
     quals = {s: qualitative(s, x, p) for s, x in data.items()}
     assert gestalt_holds(quals, list(GESTALT), a * 10, c * 10) is holds
+
+
+# The language spec's own example file (with ``within`` and a TimeOut threshold): on the
+# fixture it must mean the same as the fixture's chronicle.
+SPEC_EXAMPLE = """\
+# chronicles/inroom.chr: the paper's eq. 15
+signal default hi=0.8 lo=0.2 min=0.3s tol=0.05
+signal TimeOut hi=0.7
+
+chronicle InRoom
+  points t0 < t1 < t2 < t3 < t4 < t
+  [t4, t]  fall(GoThruDoor)
+  [t3, t4] rise(GoThruDoor), fall(TurnToDoor), hi(CloseToDoor)
+  [t2, t3] hi(TurnToDoor), lo(InCorridor)
+  [t1, t2] rise(TurnToDoor), rise(CloseToDoor), fall(InCorridor)
+  [t0, t1] hi(InCorridor)
+  [t0, t]  lo(TimeOut)
+  within t - t0 <= 60s
+  trigger rise(GoThruDoor)
+  fact InRoom at t4
+end
+"""
+
+
+@needs_recognizer
+def test_spec_example_text(tmp_path, data, params):
+    from ddp.logio import read_log
+
+    path = tmp_path / "inroom.chr"
+    path.write_text(SPEC_EXAMPLE)
+    chronicles = rec.load_chronicles([path])
+    check_occurrences(rec.recognize(read_log(DATA / "activations.csv"), chronicles), data, params)
+
+
+@needs_recognizer
+def test_within_bound_can_exclude_it(tmp_path):
+    # t - t0 >= 276 - 123 = 15.3 s for every assignment at t = 276 (t0 <= 12.3 s); a bound of
+    # 15 s moves recognition later or removes it; the reference decides which.
+    from ddp.logio import read_log
+
+    text = SPEC_EXAMPLE.replace("within t - t0 <= 60s", "within t - t0 <= 15s")
+    path = tmp_path / "inroom.chr"
+    path.write_text(text)
+    got = rec.recognize(read_log(DATA / "activations.csv"), rec.load_chronicles([path]))
+    with open(DATA / "activations.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    d = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "time"}
+    p = {s: ref.Params(0.7 if s == "TimeOut" else 0.8, 0.2, 3, 3, 0.05) for s in d}
+    bounded = ref.Chron(INROOM.name, POINTS, INROOM.gestalts, ((0, 5, 150),), 4, "InRoom")
+    expect = ref.recognize(d, p, bounded)
+    assert [(o.tick, o.fact_tick) for o in got] == [(e.tick, e.fact_tick) for e in expect]

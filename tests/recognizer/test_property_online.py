@@ -50,6 +50,14 @@ def test_online_equals_offline(case):
     assert online == offline
 
 
+@given(cases(min_ticks=30, max_ticks=80, max_chronicles=1, max_min=6))
+def test_online_equals_offline_long_minimums(case):
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    online = sorted(map(key, check_online(case, chronicles)))
+    offline = sorted(map(key, recognize(frame_of(case), chronicles)))
+    assert online == offline
+
+
 @given(cases(max_chronicles=1))
 def test_unit_minimums_report_at_the_recognition_tick(case):
     params = {s: ref.Params(p.hi, p.lo, 1, 1, p.tol) for s, p in case.params.items()}
