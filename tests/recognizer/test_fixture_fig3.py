@@ -230,12 +230,13 @@ def test_spec_example_text(tmp_path, data, params):
 
 
 @needs_recognizer
-def test_within_bound_can_exclude_it(tmp_path):
-    # t - t0 >= 276 - 123 = 15.3 s for every assignment at t = 276 (t0 <= 12.3 s); a bound of
-    # 15 s moves recognition later or removes it; the reference decides which.
+@pytest.mark.parametrize("bound_s", [15.0, 15.3, 20.0])
+def test_within_bound_on_the_fixture(tmp_path, bound_s):
+    # t - t0 >= 276 - 123 = 15.3 s for every assignment at t = 276 (t0 <= 12.3 s): a tighter
+    # bound removes the recognition; the reference decides what each bound gives.
     from ddp.logio import read_log
 
-    text = SPEC_EXAMPLE.replace("within t - t0 <= 60s", "within t - t0 <= 15s")
+    text = SPEC_EXAMPLE.replace("within t - t0 <= 60s", f"within t - t0 <= {bound_s}s")
     path = tmp_path / "inroom.chr"
     path.write_text(text)
     got = rec.recognize(read_log(DATA / "activations.csv"), rec.load_chronicles([path]))
@@ -243,6 +244,7 @@ def test_within_bound_can_exclude_it(tmp_path):
         rows = list(csv.DictReader(f))
     d = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "time"}
     p = {s: ref.Params(0.7 if s == "TimeOut" else 0.8, 0.2, 3, 3, 0.05) for s in d}
-    bounded = ref.Chron(INROOM.name, POINTS, INROOM.gestalts, ((0, 5, 150),), 4, "InRoom")
+    bound = ((0, 5, round(bound_s / DT_S)),)
+    bounded = ref.Chron(INROOM.name, POINTS, INROOM.gestalts, bound, 4, "InRoom")
     expect = ref.recognize(d, p, bounded)
     assert [(o.tick, o.fact_tick) for o in got] == [(e.tick, e.fact_tick) for e in expect]
