@@ -315,6 +315,7 @@ class _Builder:
     def build(self, tree) -> list[Chronicle]:
         defaults: dict[str, float | None] = {}
         per_signal: dict[str, dict[str, float | None]] = {}
+        where: dict[str, int] = {}  # signal -> line of its last setting
         chronicles = []
         names: dict[str, int] = {}
         for stmt in tree.children:
@@ -326,6 +327,7 @@ class _Builder:
                     else per_signal.setdefault(str(name_tok), {})
                 )
                 target.update(self.settings(settings))
+                where[str(name_tok)] = name_tok.line
             else:
                 c = self.chronicle(stmt)
                 if c.name in names:
@@ -335,11 +337,16 @@ class _Builder:
                     )
                 names[c.name] = c.line
                 chronicles.append(c)
-        for sig, values in per_signal.items():
+        for sig, values in [("default", {}), *per_signal.items()]:
             try:
                 _make_params({**defaults, **values})
             except ValueError as exc:
-                raise InputError(self.path, f"signal {sig}: {exc}", 1, 1) from None
+                line = (
+                    max(where.get(sig, 1), where.get("default", 1))
+                    if sig != "default"
+                    else where.get(sig, 1)
+                )
+                raise InputError(self.path, f"signal {sig}: {exc}", line, 1) from None
         out = []
         for c in chronicles:
             params = {}
