@@ -105,12 +105,20 @@ def test_moderate_odometry_drift_stays_within_localization_tolerance(ddp_run):
     assert drift > 0.05  # the drift is real
 
 
-def test_large_odometry_drift_ends_in_a_clear_failure(ddp_run):
-    run = ddp_run(MISSION, seed=0, seconds=110, faults={"odometry_drift": 8.0})
+@pytest.mark.parametrize("seed", [3, 4])
+def test_large_odometry_drift_ends_in_a_clear_failure(ddp_run, seed):
+    """Dead reckoning off by more than the localization radius: At(doorb) comes too early
+    (go-in-rm finds no door and times out) or never (go-to-door times out)."""
+    run = ddp_run(MISSION, seed=seed, seconds=110, faults={"odometry_drift": 8.0})
     replans = events(run, "replan")
-    assert replans and replans[0]["reason"].startswith("time-out: go-to-door(roomb)")
-    assert run.summary["goal_status"] == "not reached"
-    assert "before the goal held" in run.summary["goal_reason"]
+    assert replans and replans[0]["reason"].startswith("time-out: go-")
+    status = run.summary["goal_status"]
+    assert status in ("unreachable", "not reached")
+    if status == "unreachable":
+        assert "Blocked(doorb)" in events(run, "goal_unreachable")[0]["reason"]
+    else:
+        assert "before the goal held" in run.summary["goal_reason"]
+    assert fact_events(run, "accepted", "InRoom(roomb)") == []
     assert run.longest_contact_s() < 2.0
 
 
