@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import io
 import multiprocessing
+import os
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -142,8 +143,28 @@ def _engine(name: str) -> Any:
 
     engine = OneshotPlanner(name=name)
     engine.skip_checks = True  # plan_problem checks support itself (no warnings on stderr)
+    _private_sas_file(engine)
     _engines[name] = engine
     return engine
+
+
+def _private_sas_file(engine: Any) -> None:
+    """Make Fast Downward write its intermediate ``output.sas`` next to the plan file.
+
+    By default the driver writes it into the current directory, so two planner calls in
+    the same directory (two processes, two test runs) overwrite each other's task and
+    report nonsense (unsolvable, crashes). The plan file lives in a fresh temporary
+    directory per call.
+    """
+    base_cmd = getattr(engine, "_base_cmd", None)
+    if base_cmd is None:
+        return
+
+    def with_sas_file(plan_filename: str) -> list[str]:
+        sas = os.path.join(os.path.dirname(plan_filename), "output.sas")
+        return [*base_cmd(plan_filename), "--sas-file", sas]
+
+    engine._base_cmd = with_sas_file
 
 
 def _has_own_timeout(engine: Any) -> bool:
