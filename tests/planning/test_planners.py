@@ -162,3 +162,12 @@ def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
     lonely.write_text("(define (problem p) (:domain d) (:init) (:goal (and)))")
     with pytest.raises(InputError):
         check_pddl(lonely)
+
+
+def test_fast_downward_does_not_use_the_current_directory(tmp_path, monkeypatch):
+    # another planner call in the same directory would overwrite ./output.sas; a directory
+    # of that name makes any use of it fail
+    (tmp_path / "output.sas").mkdir()
+    monkeypatch.chdir(tmp_path)
+    result = plan(*IPC["blocks"])
+    assert result.solved, result.message
