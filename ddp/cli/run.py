@@ -9,8 +9,9 @@ from pathlib import Path
 import click
 
 
-def _plot_activations(frame, path: Path, title: str, recognition=None) -> None:  # noqa: ANN001
-    """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available."""
+def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) -> None:  # noqa: ANN001
+    """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available,
+    with the executor's operators as bands when the run had a plan."""
     try:
         from ddp.recognizer.plot import plot_activations
     except ImportError:
@@ -23,6 +24,11 @@ def _plot_activations(frame, path: Path, title: str, recognition=None) -> None: 
     occurrences = recognition.occurrences if recognition is not None else ()
     chronicles = recognition.chronicles if recognition is not None else None
     fig = plot_activations(frame, occurrences, path=path, chronicles=chronicles, title=title)
+    if plan:
+        from ddp.runtime.plan_plot import operator_spans, shade_operators
+
+        shade_operators(fig, operator_spans(plan, float(frame["time"][-1])))
+        fig.savefig(path)
     plt.close(fig)
 
 
@@ -133,8 +139,13 @@ def run(
 
         act = pl.read_parquet(run_dir / "activations.parquet")
         truth = pl.read_parquet(run_dir / "truth.parquet")
+        delib = parts.loop.state.extras.get("deliberation")
         _plot_activations(
-            act, run_dir / "activations.png", f"{sc.name}, seed {seed_}", parts.recognition
+            act,
+            run_dir / "activations.png",
+            f"{sc.name}, seed {seed_}",
+            parts.recognition,
+            delib.plan_events if delib is not None else (),
         )
         plot_trajectory(
             parts.world.arena, truth, run_dir / "trajectory.png", f"{sc.name}, seed {seed_}"

@@ -228,6 +228,7 @@ class Deliberation:
         if recognition is not None and hasattr(recognition, "listeners"):
             recognition.listeners.append(self.on_occurrence)
         self.plan_log = plan_log
+        self.plan_events: list[dict] = []  # every plan.jsonl object, in order
         self.state: Any = None
         goals = config.goal if config.goal is not None else self.planner.goal_atoms()
         self.executor = Executor(
@@ -293,6 +294,7 @@ class Deliberation:
             "time": round(float(event["time"]), 6),
             **{k: v for k, v in event.items() if k != "time"},
         }
+        self.plan_events.append(event)
         if self.plan_log is not None:
             self.plan_log.write(event)
         if self.state is not None and self.state.on_event is not None:
