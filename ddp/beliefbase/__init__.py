@@ -22,6 +22,7 @@ _LAZY = {
     "LocalizationHook": "ddp.beliefbase.localization",
     "Shell": "ddp.beliefbase.shell",
     "load_run": "ddp.beliefbase.runlog",
+    "domain_rules": "ddp.beliefbase.solver",
 }
 
 if TYPE_CHECKING:
@@ -31,6 +32,7 @@ if TYPE_CHECKING:
     from ddp.beliefbase.records import Event, Source  # noqa: F401
     from ddp.beliefbase.runlog import load_run  # noqa: F401
     from ddp.beliefbase.shell import Shell  # noqa: F401
+    from ddp.beliefbase.solver import domain_rules  # noqa: F401
 
 
 def __getattr__(name: str) -> Any:

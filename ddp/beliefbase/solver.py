@@ -31,6 +31,14 @@ def generic_rules_path() -> Path:
     return Path(str(resources.files("ddp.beliefbase") / "rules" / GENERIC_RULES))
 
 
+def domain_rules(domain: str | Path) -> list[Path]:
+    """A domain's rules files: ``beliefs.lp`` next to its ``domain.pddl`` (or in its folder)."""
+    path = Path(domain)
+    folder = path if path.is_dir() else path.parent
+    rules = folder / "beliefs.lp"
+    return [rules] if rules.is_file() else []
+
+
 def to_symbol(atom: Atom) -> clingo.Symbol:
     if not atom.args:
         return clingo.Function(atom.asp_name)

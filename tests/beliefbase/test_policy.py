@@ -152,3 +152,26 @@ def test_atom_names_map_mechanically():
     assert str(Atom.parse("InCorridor")) == "InCorridor"
     with pytest.raises(ValueError):
         Atom.parse("inroom(")
+
+
+def test_domain_rules_file_sits_next_to_the_domain():
+    from ddp.beliefbase import domain_rules
+
+    assert domain_rules(OFFICE_RULES.parent / "domain.pddl") == [OFFICE_RULES]
+    assert domain_rules(OFFICE_RULES.parent) == [OFFICE_RULES]
+    assert domain_rules(OFFICE_RULES.parent / "problems" / "office-2.pddl") == []
+
+
+def test_for_problem_declares_the_problem_and_seeds_its_initial_state():
+    planning = pytest.importorskip("ddp.planning")
+    folder = OFFICE_RULES.parent
+    problem = planning.read_problem(folder / "domain.pddl", folder / "problems" / "office-5.pddl")
+    base = BeliefBase.for_problem(problem, [OFFICE_RULES])
+    grounded = base.groundings
+    assert base.holds("InCorridor") and base.holds("DoorOf(doorc, roomc)")
+    base.add_hypothesis("InRoom(roomc)", 3.0, chronicle())
+    base.assert_external("Carrying(letter1)", 4.0)
+    assert base.groundings == grounded  # every atom was declared up front
+    current = base.to_problem(problem)
+    result = planning.plan_problem(current)
+    assert result.solved and result.actions[0] == "(leave-rm roomc)"
