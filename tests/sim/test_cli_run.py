@@ -104,3 +104,32 @@ def test_gif_of_the_trajectory(scenario, tmp_path):
     assert rc == 0
     with Image.open(out / "trajectory.gif") as gif:
         assert gif.format == "GIF" and gif.n_frames >= 5
+
+
+def test_unknown_behavior_in_the_influence_matrix_exits_2_cleanly(tmp_path):
+    """In a subprocess: the error must also survive interpreter shutdown (no crash)."""
+    import subprocess
+    import sys
+
+    repo = EXAMPLE.parents[1]
+    mission = tmp_path / "mission"
+    shutil.copytree(repo / "examples" / "mail_delivery", mission)
+    office = repo / "domains" / "pddl" / "office"
+    lines = (office / "influence.txt").read_text().splitlines()
+    row = next(i for i, x in enumerate(lines) if x.startswith("Wander"))
+    lines[row] = lines[row].replace("Wander", "Wandr", 1)
+    bad = mission / "influence.txt"
+    bad.write_text("\n".join(lines) + "\n")
+    line = row + 1
+    sc = mission / "scenario.toml"
+    text = sc.read_text().replace("../../domains/pddl/office/influence.txt", "influence.txt")
+    sc.write_text(text.replace("../../domains/pddl/office/", f"{office}/"))
+    done = subprocess.run(
+        [sys.executable, "-m", "ddp", "run", str(mission), "--seconds", "1", "--quiet"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"{bad}:{line}:1: ")
+    assert "unknown behavior 'Wandr'" in done.stderr
+    assert "Traceback" not in done.stderr and "extern" not in done.stderr
