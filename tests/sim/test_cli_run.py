@@ -123,7 +123,7 @@ def test_unknown_behavior_in_the_influence_matrix_exits_2_cleanly(tmp_path):
     line = row + 1
     sc = mission / "scenario.toml"
     text = sc.read_text().replace("../../domains/pddl/office/influence.txt", "influence.txt")
-    sc.write_text(text.replace("../../domains/pddl/office/", f"{office}/"))
+    sc.write_text(text.replace("../../", f"{repo}/"))  # the copy lives elsewhere
     done = subprocess.run(
         [sys.executable, "-m", "ddp", "run", str(mission), "--seconds", "1", "--quiet"],
         capture_output=True,
