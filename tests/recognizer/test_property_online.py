@@ -79,3 +79,23 @@ def test_trigger_never_changes_a_result(data, case):
     )
     online = [key(o) for _, o in run_online(triggered, case)]
     assert sorted(online) == sorted(map(key, recognize(frame, plain)))
+
+
+@given(st.data(), cases(max_chronicles=1))
+def test_signal_order_extra_columns_and_plain_lists_do_not_matter(data, case):
+    """``signals`` in any order, with a column no chronicle uses, rows pushed as lists."""
+    import numpy as np
+
+    from ddp.recognizer import OnlineRecognizer
+
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    expect = sorted(map(key, recognize(frame_of(case), chronicles)))
+    extra = np.linspace(0.0, 1.0, case.n_ticks)
+    columns = {**case.data, "Unused": extra}
+    order = data.draw(st.permutations(sorted(columns)))
+    online = OnlineRecognizer(chronicles, signals=list(order), dt_s=case.dt_s)
+    got = []
+    for i in range(case.n_ticks):
+        got += online.push([float(columns[s][i]) for s in order])
+    got += online.finish()
+    assert sorted(map(key, got)) == expect
