@@ -8,7 +8,8 @@ from typing import Any
 def describe_event(event: dict[str, Any]) -> str:
     """``  21.07 s  operator    go-in-rm(roomb, doorb)  (preconditions hold: ...)``."""
     kind = str(event.get("event", "?"))
-    head = f"{float(event.get('time', 0.0)):8.2f} s  {kind:<16}"
+    time_s = float(event.get("time", 0.0)) + 1e-9  # 27.025 and 27.025000000000002 alike
+    head = f"{time_s:8.2f} s  {kind:<16}"
     reason = event.get("reason")
     if kind == "plan":
         steps = " -> ".join(event.get("plan", [])) or "(no plan)"
