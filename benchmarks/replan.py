@@ -51,7 +51,9 @@ def measure(rooms: int, planner: str, repeat: int) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=10)
-    parser.add_argument("--planner", nargs="*", default=["fast-downward", "pyperplan"])
+    parser.add_argument(
+        "--planner", nargs="*", default=["fast-downward", "fast-downward-inprocess", "pyperplan"]
+    )
     args = parser.parse_args()
     print(
         f"{'planner':<14} {'rooms':>5} {'state ms':>9} {'median ms':>10} {'max ms':>8} {'steps':>6}"
@@ -63,7 +65,7 @@ def main() -> None:
         for rooms in sizes:
             m = measure(rooms, planner, args.repeat)
             print(
-                f"{planner:<14} {rooms:>5} {m['state_ms']:>9.2f} {m['median_ms']:>10.1f}"
+                f"{planner:<24} {rooms:>5} {m['state_ms']:>9.2f} {m['median_ms']:>10.1f}"
                 f" {m['max_ms']:>8.1f} {m['plan_length']:>6}"
             )
 

@@ -24,10 +24,14 @@ _LINE_COL = re.compile(r"line:?\s*(\d+),\s*col:?\s*(\d+)")
 
 
 def quiet_environment() -> None:
-    """No credits banner on stdout (unified-planning prints one per engine by default)."""
+    """No credits banner on stdout (unified-planning prints one per engine by default),
+    and DD&P's own engine (``fast-downward-inprocess``) registered."""
     from unified_planning.shortcuts import get_environment
 
+    from ddp.planning.fd_inprocess import register
+
     get_environment().credits_stream = None
+    register()
 
 
 def read_domain(domain: str | Path) -> up_model.Problem:

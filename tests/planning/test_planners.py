@@ -171,3 +171,25 @@ def test_fast_downward_does_not_use_the_current_directory(tmp_path, monkeypatch)
     monkeypatch.chdir(tmp_path)
     result = plan(*IPC["blocks"])
     assert result.solved, result.message
+
+
+@pytest.mark.parametrize("name", ["blocks", "miconic-adl"])
+def test_in_process_fast_downward_solves_ipc_domains(name):
+    domain, problem = IPC[name]
+    result = plan(domain, problem, planner="fast-downward-inprocess")
+    assert result.solved, result.message
+    assert independently_valid(domain, problem, result.actions)
+
+
+def test_in_process_fast_downward_same_plans_as_fast_downward():
+    problem = read_problem(OFFICE_DOMAIN, office_problem_file(20))
+    ours = plan_problem(problem, "fast-downward-inprocess")
+    assert ours.solved and ours.actions == plan_problem(problem, "fast-downward").actions
+
+
+def test_in_process_fast_downward_unsolvable_and_timeout():
+    assert plan(*UNSOLVABLE, planner="fast-downward-inprocess").status == "unsolvable"
+    result = plan(
+        OFFICE_DOMAIN, office_problem_file(50), planner="fast-downward-inprocess", timeout_s=0.001
+    )
+    assert result.status == "timeout"
