@@ -235,3 +235,32 @@ def test_chronicle_names_are_unique_across_files(tmp_path):
     with pytest.raises(InputError) as exc:
         rec.load_chronicles([one, two])
     assert "Same" in str(exc.value)
+
+
+# ---------------------------------------------------------------------- old evidence online
+
+FAR = "chronicle Far\n  points p0 < p1 < t\n  [p0, p1] hi(A)\n  [p1, t] rise(B)\nend\n"
+
+
+def far_case(n: int, dt_s: float) -> Case:
+    """A's H run at ticks 0-4; B low until n - 10, then high: Far recognized at n - 10 with
+    p1 <= 4 — evidence older than any fixed look-back window, and no ``within`` bound."""
+    a = np.where(np.arange(n) < 5, 0.9, 0.0)
+    b = np.where(np.arange(n) < n - 10, 0.0, 0.9)
+    c = chron(["p0", "p1", "t"], [(0, 1, (("hi", "A"),)), (1, 2, (("rise", "B"),))])
+    return Case({"A": a, "B": b}, {"A": P1, "B": P1}, (c,), dt_s)
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+@pytest.mark.parametrize(("n", "dt_s"), [(100, 10.0), (40 * 60 * 12, 1 / 40)])
+def test_online_keeps_evidence_older_than_ten_minutes(n, dt_s):
+    """Spec: online reports exactly the offline occurrences; nothing bounds p1 - t here."""
+    case = far_case(n, dt_s)
+    if n <= 100:
+        expect = ref.recognize(case.data, case.params, case.chrons[0])
+        assert [(o.tick, o.fact_tick) for o in expect] == [(n - 10, n - 10)]
+    chronicles = load_text(FAR)
+    offline = rec.recognize(frame_of(case), chronicles)
+    assert [o.tick for o in offline] == [n - 10]
+    online = [o for _, o in run_online(chronicles, case)]
+    assert [o.tick for o in online] == [n - 10]
