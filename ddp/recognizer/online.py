@@ -163,17 +163,21 @@ class OnlineRecognizer:
         )
         k = len(chans)
         self.tick = -1
-        self._raw = np.full(k, 2, dtype=np.int8)  # no level yet: the first tick changes
+        # Per channel c, slot c holds x and slot k + c holds -x: one comparison gives both
+        # "x >= hi" and "x <= lo", and one running max gives both edges' monotonicity.
+        self._k = k
+        self._thr = np.concatenate((self._hi, -self._lo))
+        self._tol2 = np.concatenate((self._tol, self._tol))
+        self._bufs = (np.zeros(2 * k), np.zeros(2 * k))  # this tick's and the previous one
+        self._prev = self._bufs[1]
+        self._flags = np.zeros(2 * k, dtype=bool)  # the current raw run's level flags
+        self._raw = np.zeros(k, dtype=np.int8)
         self._raw_start = np.zeros(k, dtype=np.int64)
         self._valid_at = np.full(k, -1, dtype=np.int64)
-        self._prev = np.zeros(k)
-        self._up_floor = np.zeros(k)  # running max since the last valid run, minus tol
-        self._dn_ceil = np.zeros(k)  # running min since the last valid run, plus tol
         self._next_valid = _NEVER
-        self._ok_up = np.zeros(k, dtype=bool)
-        self._ok_dn = np.zeros(k, dtype=bool)
-        self._snap_up = np.zeros(k, dtype=bool)
-        self._snap_dn = np.zeros(k, dtype=bool)
+        self._floor = np.zeros(2 * k)  # running max of (x, -x) since the last valid run, less tol
+        self._ok = np.zeros(2 * k, dtype=bool)  # generally increasing / decreasing so far
+        self._snap = np.zeros(2 * k, dtype=bool)  # the same at the current raw run's start
         self._open: list[_Run | None] = [None] * k
         self._last_valid: list[_Run | None] = [None] * k
         self._runs: list[list[_Run]] = [[] for _ in range(k)]
@@ -206,21 +210,23 @@ class OnlineRecognizer:
     def push(self, values: Sequence[float] | np.ndarray) -> list[Occurrence]:
         """One tick's row (aligned with ``signals``); the occurrences now certain."""
         t = self.tick = self.tick + 1
-        x = np.asarray(values, dtype=np.float64)[self._cols]
-        lev = (x >= self._hi).view(np.int8) - (x <= self._lo).view(np.int8)
-        changed = lev != self._raw
-        any_change = changed.any()
-        if any_change:
-            self._changes(np.flatnonzero(changed), lev, t)
-        # running max/min since the last valid run ended, less/plus tol: edge monotonicity
-        self._ok_up &= x >= self._up_floor
-        self._ok_dn &= x <= self._dn_ceil
-        np.maximum(self._up_floor, x - self._tol, out=self._up_floor)
-        np.minimum(self._dn_ceil, x + self._tol, out=self._dn_ceil)
-        if any_change:
-            self._snap_up[changed] = self._ok_up[changed]
-            self._snap_dn[changed] = self._ok_dn[changed]
-        self._prev = x
+        k = self._k
+        buf = self._bufs[t & 1]
+        np.take(np.asarray(values, dtype=np.float64), self._cols, out=buf[:k])
+        np.negative(buf[:k], out=buf[k:])
+        flags = buf >= self._thr
+        diff = flags != self._flags
+        changed = None
+        if t == 0 or diff.any():
+            changed = np.arange(k) if t == 0 else np.flatnonzero(diff[:k] | diff[k:])
+            self._changes(changed, flags, t)
+        # running max of x and -x since the last valid run ended: the edges' monotonicity
+        self._ok &= buf >= self._floor
+        np.maximum(self._floor, buf - self._tol2, out=self._floor)
+        if changed is not None:
+            self._snap[changed] = self._ok[changed]
+            self._snap[changed + k] = self._ok[changed + k]
+        self._prev = buf
         if t >= self._next_valid:
             now_valid = self._valid_at == t
             if now_valid.any():
@@ -251,18 +257,20 @@ class OnlineRecognizer:
         return out
 
     # --------------------------------------------------------------- qualitative state
-    def _changes(self, chans: np.ndarray, lev: np.ndarray, t: int) -> None:
+    def _changes(self, chans: np.ndarray, flags: np.ndarray, t: int) -> None:
+        k = self._k
         for c in chans.tolist():
             run = self._open[c]
-            if run is not None:  # the valid run ends at t - 1
+            if run is not None:  # the valid run ends at t - 1: edges may start there
                 run.end = t - 1
                 self._open[c] = None
                 self._last_valid[c] = run
-                self._up_floor[c] = self._prev[c] - self._tol[c]
-                self._dn_ceil[c] = self._prev[c] + self._tol[c]
-                self._ok_up[c] = self._ok_dn[c] = True
+                self._floor[c] = self._prev[c] - self._tol[c]
+                self._floor[c + k] = self._prev[c + k] - self._tol[c]
+                self._ok[c] = self._ok[c + k] = True
                 self._affected[c] = min(self._affected.get(c, t), t)
-            level = int(lev[c])
+            level = H if flags[c] else (L if flags[c + k] else M)
+            self._flags[c], self._flags[c + k] = flags[c], flags[c + k]
             self._raw[c] = level
             self._raw_start[c] = t
             self._valid_at[c] = t + self._min[level][c] - 1 if level != M else -1
@@ -277,7 +285,7 @@ class OnlineRecognizer:
             self._next_id[c] += 1
             prev = self._last_valid[c]
             if prev is not None and prev.level != level:
-                ok = self._snap_up[c] if level == H else self._snap_dn[c]
+                ok = self._snap[c] if level == H else self._snap[c + self._k]
                 if ok:
                     self._edges[c].append(_Edge("rise" if level == H else "fall", prev, start, run))
             self._open[c] = run
