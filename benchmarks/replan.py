@@ -56,7 +56,7 @@ def main() -> None:
     )
     args = parser.parse_args()
     print(
-        f"{'planner':<14} {'rooms':>5} {'state ms':>9} {'median ms':>10} {'max ms':>8} {'steps':>6}"
+        f"{'planner':<24} {'rooms':>5} {'state ms':>9} {'median ms':>10} {'max ms':>8} {'steps':>6}"
     )
     for planner in args.planner:
         sizes = (
