@@ -79,8 +79,8 @@ class DeliberationConfig:
         data = scenario.section("deliberation") or {}
         folder = scenario.folder
 
-        def fail(key: str | None, message: str) -> InputError:
-            line, col = scenario.key_location("deliberation", key)
+        def fail(key: str | None, message: str, table: str = "deliberation") -> InputError:
+            line, col = scenario.key_location(table, key)
             return InputError(scenario.path, message, line, col)
 
         for key in data:
@@ -118,7 +118,11 @@ class DeliberationConfig:
         timeouts = data.get("timeouts", {})
         for k, v in timeouts.items():
             if not isinstance(v, int | float) or v <= 0:
-                raise fail("timeouts", f"time-out of {k} must be a positive number of seconds")
+                raise fail(
+                    k,
+                    f"time-out of {k} must be a positive number of seconds",
+                    "deliberation.timeouts",
+                )
         radius = data.get("at_door_m", [0.6, 0.9])
         if not (isinstance(radius, list) and len(radius) == 2 and 0 < radius[0] <= radius[1]):
             raise fail("at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave")

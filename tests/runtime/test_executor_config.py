@@ -1,0 +1,99 @@
+"""``[deliberation]`` and ``[faults]``: what they configure, and bad input at its line."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ddp.errors import InputError
+from ddp.runtime.deliberation import DeliberationConfig
+from ddp.runtime.faults import edit_world, parse_cli_fault
+from ddp.scenario import load_scenario
+
+MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"
+ROOT = MISSION.parents[1]
+
+
+def mission_copy(tmp_path: Path, extra: str = "", replace: tuple[str, str] | None = None) -> Path:
+    folder = tmp_path / "mission"
+    shutil.copytree(MISSION, folder)
+    text = (MISSION / "scenario.toml").read_text().replace('"../../', f'"{ROOT}/')
+    if replace is not None:
+        assert replace[0] in text
+        text = text.replace(*replace)
+    (folder / "scenario.toml").write_text(text + extra)
+    return folder
+
+
+def line_of(folder: Path, start: str) -> int:
+    lines = (folder / "scenario.toml").read_text().splitlines()
+    return next(i for i, t in enumerate(lines, 1) if t.startswith(start))
+
+
+def test_mission_section_is_read() -> None:
+    config = DeliberationConfig.from_scenario(load_scenario(MISSION))
+    assert config.domain.name == "domain.pddl" and config.planner == "fast-downward"
+    assert config.executor.timeout_for("go-in-rm") == 40.0
+    assert config.executor.timeout_for("deliver") == config.executor.default_timeout_s
+    assert config.executor.failure_beliefs == {"go-in-rm": ["Blocked(?d)"]}
+    assert config.at_door_m == (1.2, 1.5)
+
+
+@pytest.mark.parametrize(
+    ("replace", "start", "message"),
+    [
+        (('planner = "fast-downward"', 'plannr = "x"'), "plannr", "unknown key 'plannr'"),
+        (("at_door_m = [1.2, 1.5]", "at_door_m = [2.0, 1.0]"), "at_door_m", "radii"),
+        (("go-in-rm = 40.0", "go-in-rm = -1"), "go-in-rm", "positive number"),
+        (('problem = "problem.pddl"', 'problem = "nope.pddl"'), "problem", "not found"),
+    ],
+)
+def test_bad_deliberation_values(tmp_path, replace, start, message) -> None:
+    folder = mission_copy(tmp_path, replace=replace)
+    with pytest.raises(InputError) as err:
+        DeliberationConfig.from_scenario(load_scenario(folder))
+    assert message in str(err.value)
+    assert err.value.line == line_of(folder, start)
+
+
+def test_bad_goal(tmp_path) -> None:
+    folder = mission_copy(
+        tmp_path, replace=("planner =", 'goal = "Delivered(letter 1)"\nplanner =')
+    )
+    with pytest.raises(InputError, match="bad goal"):
+        DeliberationConfig.from_scenario(load_scenario(folder))
+
+
+def test_faults_edit_the_world(tmp_path) -> None:
+    from ddp.sim.arena import load_arena
+    from ddp.sim.robot import Noise
+
+    folder = mission_copy(tmp_path, extra="\n[faults]\ndoor_closed = true\nodometry_drift = 2.0\n")
+    scenario = load_scenario(folder)
+    arena, noise = edit_world(scenario, load_arena(folder / "arena.toml"), Noise())
+    assert [d.name for d in arena.doors if d.closed] == ["doorb"]  # the goal room's door
+    assert noise.odom_turn_rad_per_m == pytest.approx(2.0 * Noise().odom_turn_rad_per_m)
+
+
+def test_unknown_fault_is_reported_at_its_line(tmp_path) -> None:
+    from ddp.sim.arena import load_arena
+    from ddp.sim.robot import Noise
+
+    folder = mission_copy(tmp_path, extra="\n[faults]\nmeteor = true\n")
+    with pytest.raises(InputError, match="unknown fault 'meteor'") as err:
+        edit_world(load_scenario(folder), load_arena(folder / "arena.toml"), Noise())
+    assert err.value.line == line_of(folder, "meteor")
+
+
+def test_cli_fault_syntax() -> None:
+    assert parse_cli_fault("door_closed") == ("door_closed", True)
+    assert parse_cli_fault("door-closed=doorc") == ("door_closed", "doorc")
+    assert parse_cli_fault("odometry_drift=8") == ("odometry_drift", 8.0)
+    assert parse_cli_fault("new_goal=Delivered(letter2)@10") == (
+        "new_goal",
+        "Delivered(letter2)@10",
+    )
+    with pytest.raises(ValueError, match="unknown fault"):
+        parse_cli_fault("meteor")
