@@ -94,8 +94,9 @@ class DoorLocalizer:
 class LocalizationHook:
     """A closed-loop hook: each tick, the odometry pose updates ``At(door)`` beliefs.
 
-    ``on_events`` (if given) receives the belief events, e.g. to append them to
-    ``facts.jsonl``; they are also kept in ``events``. ``every`` ticks between updates.
+    The belief events go to ``on_events`` if given, else to the loop's ``state.emit``
+    (``facts.jsonl``); they are also kept in ``events``. ``every`` ticks between updates.
+    With ``seed_doors`` the ``DoorOf`` facts are asserted at the start.
     """
 
     def __init__(
@@ -106,17 +107,37 @@ class LocalizationHook:
         exit_radius_m: float = 0.9,
         every: int = 1,
         on_events: Callable[[list[Event]], None] | None = None,
+        seed_doors: bool = False,
     ) -> None:
         self.belief_base = belief_base
         self.localizer = DoorLocalizer(doors, enter_radius_m, exit_radius_m)
         self.every = max(1, every)
         self.on_events = on_events
+        self.seed_doors = seed_doors
         self.events: list[Event] = []
+        self._state: Any = None
+
+    def on_start(self, state: Any) -> None:
+        self._state = state
+        if self.seed_doors:
+            facts = self.localizer.door_facts()
+            self._publish(self.belief_base.seed(facts, 0.0, Source("domain", {"from": "arena"})))
 
     def on_tick(self, tick: int, time_s: float, state: Any) -> None:
+        self._state = state
         if tick % self.every:
             return
         self.apply(self.localizer.update(state.odometry_pose), time_s, state.odometry_pose)
+
+    def _publish(self, events: list[Event]) -> None:
+        if not events:
+            return
+        self.events += events
+        if self.on_events is not None:
+            self.on_events(events)
+        elif hasattr(self._state, "emit"):
+            for event in events:
+                self._state.emit(event.to_json())
 
     def apply(self, changes: list[Change], time_s: float, pose: Sequence[float]) -> list[Event]:
         """Turn localization changes into belief changes."""
@@ -128,8 +149,5 @@ class LocalizationHook:
             else:
                 reason = f"localization: {change.distance_m:.2f} m from door {change.door}"
                 events += self.belief_base.retract(change.atom, time_s, reason)
-        if events:
-            self.events += events
-            if self.on_events is not None:
-                self.on_events(events)
+        self._publish(events)
         return events

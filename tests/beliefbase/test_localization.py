@@ -57,3 +57,28 @@ def test_hook_updates_the_belief_base_from_the_odometry_pose():
     ]
     assert seen[0].source.kind == "localization" and seen[0].source.detail["door"] == "doorb"
     assert seen[0].time == pytest.approx(1 / 40)  # x = 2.6 is 0.4 m from doorb
+
+
+class _LoopState(_State):
+    def __init__(self, pose):
+        super().__init__(pose)
+        self.emitted = []
+
+    def emit(self, event):
+        self.emitted.append(event)
+
+
+def test_hook_emits_to_the_loop_and_seeds_the_doors():
+    base = BeliefBase([OFFICE_RULES])
+    hook = LocalizationHook(base, DOORS, 0.5, 0.8, seed_doors=True)
+    state = _LoopState((0.2, 0.0, 0.0))
+    hook.on_start(state)
+    hook.on_tick(1, 0.025, state)
+    facts = [(e["event"], e["fact"]) for e in state.emitted]
+    assert facts == [
+        ("asserted", "DoorOf(doora, rooma)"),
+        ("asserted", "DoorOf(doorb, roomb)"),
+        ("asserted", "At(doora)"),
+        ("accepted", "CloseTo(rooma)"),
+    ]
+    assert state.emitted[2]["source"]["kind"] == "localization"
