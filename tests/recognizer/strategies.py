@@ -95,6 +95,9 @@ def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> 
     if not gestalts:
         i, j = draw(st.sampled_from(pairs))
         gestalts.append((i, j, (draw(item),)))
+    if draw(st.integers(0, 9)) == 0:  # the same interval on a second line
+        i, j, _ = draw(st.sampled_from(gestalts))
+        gestalts.append((i, j, (draw(item),)))
     bounds = []
     if draw(st.booleans()):
         i, j = draw(st.sampled_from(pairs + extra))

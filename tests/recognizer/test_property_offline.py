@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 from hypothesis import given
+from hypothesis import strategies as st
 
 from . import reference as ref
 from .strategies import Case, cases, frame_of, load_text
@@ -45,3 +46,28 @@ def test_offline_equals_reference_with_unit_minimums(case):
     case = Case(case.data, params, case.chrons, case.dt_s)
     chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
     check_against_reference(case, recognize(frame_of(case), chronicles))
+
+
+@given(st.data(), cases(max_chronicles=1))
+def test_files_keep_their_own_signal_parameters(data, case):
+    """Two files, the same signals with different parameters: each chronicle is recognized
+    with its own file's parameters, in one call, offline and online."""
+    import tempfile
+    from pathlib import Path
+
+    from ddp.recognizer import load_chronicles
+
+    from .strategies import chronicle, params, run_online
+
+    c2 = data.draw(chronicle(case.signals, "D0", case.n_ticks))
+    params2 = {s: data.draw(params()) for s in case.signals}
+    with tempfile.TemporaryDirectory() as tmp:
+        f1, f2 = Path(tmp) / "one.chr", Path(tmp) / "two.chr"
+        f1.write_text(ref.render(case.chrons, case.params, case.dt_s))
+        f2.write_text(ref.render((c2,), params2, case.dt_s))
+        chronicles = load_chronicles([f1, f2])
+    case2 = Case(case.data, params2, (c2,), case.dt_s)
+    online = [o for _, o in run_online(chronicles, case)]
+    for got in (recognize(frame_of(case), chronicles), online):
+        check_against_reference(case, [o for o in got if o.chronicle != "D0"])
+        check_against_reference(case2, [o for o in got if o.chronicle == "D0"])
