@@ -329,8 +329,8 @@ def parse_arena(text: str, path: str | Path | None = None) -> Arena:
     for i, w in enumerate(ps.entries(data, "walls")):
         a, b = ps.point("walls", i, w, "from"), ps.point("walls", i, w, "to")
         thickness = ps.number("walls", i, w, "thickness", 0.1)
-        if a == b:
-            raise ps.fail("walls", i, "to", "a wall needs two distinct end points")
+        if math.hypot(b[0] - a[0], b[1] - a[1]) < 0.01:
+            raise ps.fail("walls", i, "to", "a wall needs end points at least 1 cm apart")
         if not 0.0 < thickness <= 2.0:
             raise ps.fail("walls", i, "thickness", "thickness must be in (0, 2] m")
         walls.append(Wall(a, b, thickness))

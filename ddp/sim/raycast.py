@@ -16,6 +16,8 @@ import numpy as np
 
 from ddp.sim.arena import Arena, Obstacle, Wall
 
+EDGE_TOL = 1e-9  # a ray through an edge's end point (a corner) hits it
+
 
 def wall_edges(walls: Iterable[Wall]) -> np.ndarray:
     """The four edges of each wall's rectangle as rows (ax, ay, bx, by)."""
@@ -99,22 +101,25 @@ class RayCaster:
         keep = qx * qx + qy * qy < reach * reach
         if self.closed:
             keep &= px * self.nx + py * self.ny > -margin_m
-        i = np.flatnonzero(keep)
-        ex, ey, ax, ay = self.ex[i], self.ey[i], self.ax[i], self.ay[i]
         near = np.flatnonzero(np.hypot(self.cx - x, self.cy - y) < reach + self.cr)
+        return self._prepare(np.flatnonzero(keep), near)
+
+    def everything(self) -> Visible:
+        """All edges and circles, no culling."""
+        return self._prepare(np.arange(len(self.ax)), np.arange(len(self.cx)))
+
+    def _prepare(self, i: np.ndarray, near: np.ndarray) -> Visible:
+        ex, ey, ax, ay = self.ex[i], self.ey[i], self.ax[i], self.ay[i]
         cx, cy = self.cx[near], self.cy[near]
         return Visible(
             np.ascontiguousarray(
                 np.vstack([np.column_stack([ey, -ex]), np.column_stack([-ay, ax])])
-            ),
+            ).reshape(-1, 2),
             (ax * ey - ay * ex)[:, None],
             len(i),
-            np.column_stack([cx, cy]),
+            np.column_stack([cx, cy]).reshape(-1, 2),
             (cx * cx + cy * cy - self.r2[near])[:, None],
         )
-
-    def everything(self) -> Visible:
-        return self.visible(0.0, 0.0, math.inf)
 
     def cast(
         self,
@@ -143,7 +148,7 @@ class RayCaster:
             inv = 1.0 / denom
             t = (vis.c - vis.p[:m] @ origins) * inv
             u = (q[m:] - (ox * dy - oy * dx)) * inv
-            t[(u < 0.0) | (u > 1.0) | (t <= 0.0)] = np.inf
+            t[(u < -EDGE_TOL) | (u > 1.0 + EDGE_TOL) | (t <= 0.0)] = np.inf
             np.minimum(best, t.min(axis=0), out=best)
         if len(vis.circles):
             # |o + t d - c|^2 = r^2  ->  t^2 + 2 b t + cc' = 0 with b = d.(o - c)
@@ -171,7 +176,7 @@ def cast_reference(
             aox, aoy = caster.ax[j] - ox[i], caster.ay[j] - oy[i]
             t = (aox * caster.ey[j] - aoy * caster.ex[j]) / den
             u = (aox * dy[i] - aoy * dx[i]) / den
-            if 0 <= u <= 1 and 0 < t < out[i]:
+            if -EDGE_TOL <= u <= 1 + EDGE_TOL and 0 < t < out[i]:
                 out[i] = t
         for k in range(len(caster.cx)):
             fx, fy = ox[i] - caster.cx[k], oy[i] - caster.cy[k]
