@@ -248,3 +248,52 @@ def test_within_bound_on_the_fixture(tmp_path, bound_s):
     bounded = ref.Chron(INROOM.name, POINTS, INROOM.gestalts, bound, 4, "InRoom")
     expect = ref.recognize(d, p, bounded)
     assert [(o.tick, o.fact_tick) for o in got] == [(e.tick, e.fact_tick) for e in expect]
+
+
+def _cli(args: list[str], capsys) -> str:
+    from ddp.cli import main
+
+    try:
+        status = main(args)
+    except SystemExit as exc:
+        status = exc.code
+    assert status in (0, None)
+    return capsys.readouterr().out
+
+
+@needs_recognizer
+def test_qa_json_lists_the_reference_runs_and_edges(capsys, data, params):
+    out = _cli(
+        ["qa", str(DATA / "activations.csv"), "-c", str(DATA / "inroom.chr"), "--json"], capsys
+    )
+    signals = {s["signal"]: s for s in json.loads(out)["signals"]}
+    assert set(signals) >= set(INROOM.signals)
+    for name, x in data.items():
+        if name not in signals:
+            continue
+        s, p = signals[name], params[name]
+        assert [(r["start"], r["end"], r["level"]) for r in s["runs"]] == ref.valid_runs(x, p)
+        assert [(e["t1"], e["t2"]) for e in s["rise"]] == ref.edges(x, p, True)
+        assert [(e["t1"], e["t2"]) for e in s["fall"]] == ref.edges(x, p, False)
+
+
+@needs_recognizer
+def test_compiled_program_with_qa_facts_recognizes_in_plain_clingo(capsys, tmp_path):
+    """``ddp compile`` + ``ddp qa --asp``, solved by clingo alone: the same occurrence."""
+    import clingo
+
+    program = _cli(["compile", "--dt", str(DT_S), str(DATA / "inroom.chr")], capsys)
+    facts = _cli(
+        ["qa", str(DATA / "activations.csv"), "-c", str(DATA / "inroom.chr"), "--asp"], capsys
+    )
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], program)
+    ctl.add("base", [], facts)
+    ctl.ground([("base", [])])
+    shown: list[clingo.Symbol] = []
+    ctl.solve(on_model=lambda m: shown.extend(m.symbols(shown=True)))
+    occ = [s for s in shown if s.name == "occurrence"]
+    assert len(occ) == 1
+    assert occ[0].arguments[-1].number == EXPECTED[0]["tick"]
+    witness = {s.arguments[3].number: s.arguments[4].number for s in shown if s.name == "witness"}
+    assert witness[POINTS.index("t4")] == EXPECTED[0]["fact"]["tick"]
