@@ -150,13 +150,28 @@ class Event:
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> Event:
+        """Read a facts.jsonl object; a source given as a kind name (``"chronicle"``) takes
+        its details from the object's other keys (``chronicle``, ``points``, ...)."""
         return cls(
             float(data["time"]),
             str(data["event"]),
             str(data["fact"]),
-            Source.from_json(data.get("source")) if data.get("source") is not None else None,
+            _source_of(data),
             data.get("reason"),
         )
+
+
+_SOURCE_KEYS = ("chronicle", "points", "gestalts", "tick", "fact_time", "reported_tick")
+
+
+def _source_of(row: Mapping[str, Any]) -> Source | None:
+    raw = row.get("source")
+    if isinstance(raw, Mapping):
+        return Source.from_json(raw)
+    extra = {k: row[k] for k in _SOURCE_KEYS if k in row}
+    if raw is None and not extra:
+        return None
+    return Source(str(raw or ("chronicle" if "chronicle" in row else "external")), extra)
 
 
 @dataclass

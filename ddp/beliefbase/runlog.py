@@ -1,8 +1,8 @@
 """Reading a run directory's ``facts.jsonl`` and ``plan.jsonl`` into a belief base.
 
-A log with belief decisions (accepted, rejected, retracted, asserted) is replayed as it
-was decided. A log with recognitions only (a run without deliberation) has its
-hypotheses decided now, by the rules, at their logged times.
+Belief decisions (accepted, rejected, retracted, asserted) are replayed as they were
+decided. Recognitions that no decision follows (a run without a belief base in its loop)
+are decided now, by the rules, at their logged times.
 """
 
 from __future__ import annotations
@@ -15,10 +15,8 @@ from typing import Any
 
 from ddp.beliefbase.atoms import Atom
 from ddp.beliefbase.base import BeliefBase
-from ddp.beliefbase.records import EVENTS, RECOGNIZED, Event, Source
+from ddp.beliefbase.records import ACCEPTED, EVENTS, RECOGNIZED, REJECTED, Event, Source
 from ddp.errors import InputError
-
-_SOURCE_KEYS = ("chronicle", "points", "gestalts", "tick", "fact_time", "reported_tick")
 
 
 def read_jsonl(path: str | Path) -> list[dict[str, Any]]:
@@ -53,20 +51,8 @@ def fact_events(path: str | Path) -> list[Event]:
             Atom.parse(str(row["fact"]))
         except (KeyError, TypeError, ValueError) as exc:
             raise InputError(path, f"bad event: {exc}", number, 1) from None
-        events.append(
-            Event(time_s, row["event"], str(row["fact"]), _source(row), row.get("reason"))
-        )
+        events.append(Event.from_json({**row, "time": time_s}))
     return events
-
-
-def _source(row: dict[str, Any]) -> Source | None:
-    raw = row.get("source")
-    if isinstance(raw, dict):
-        return Source.from_json(raw)
-    extra = {k: row[k] for k in _SOURCE_KEYS if k in row}
-    if raw is None and not extra:
-        return None
-    return Source(str(raw or ("chronicle" if "chronicle" in row else "external")), extra)
 
 
 @dataclass
@@ -100,14 +86,21 @@ class Run:
 
 
 def replay(events: Iterable[Event], rules: Iterable[str | Path] = ()) -> BeliefBase:
-    """A belief base from logged events (decided now if the log holds recognitions only)."""
+    """A belief base from logged events.
+
+    Decisions are applied as logged; a ``recognized`` hypothesis that no decision about
+    the same fact at the same time follows (a run whose loop had no belief base, or only
+    localization in it) is decided now by the rules, at its logged time.
+    """
     events = list(events)
-    if any(e.event != RECOGNIZED for e in events):
-        return BeliefBase.from_events(events, rules)
+    decided = {(e.fact, e.time) for e in events if e.event in (ACCEPTED, REJECTED)}
     base = BeliefBase(rules, {Atom.parse(e.fact) for e in events})
     for event in events:
-        source = event.source or Source("chronicle")
-        base.add_hypothesis(event.fact, event.time, source, source.detail.get("fact_time"))
+        if event.event == RECOGNIZED and (event.fact, event.time) not in decided:
+            source = event.source or Source("chronicle")
+            base.add_hypothesis(event.fact, event.time, source, source.detail.get("fact_time"))
+        else:
+            base.apply_event(event)
     return base
 
 

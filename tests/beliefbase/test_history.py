@@ -113,3 +113,23 @@ def test_malformed_facts_line_is_an_input_error(tmp_path):
     with pytest.raises(InputError) as info:
         load_run(tmp_path)
     assert info.value.line == 2
+
+
+def test_undecided_recognitions_in_a_mixed_log_are_decided_on_replay():
+    from ddp.beliefbase.records import Event
+
+    rows = [
+        {"time": 0.0, "event": "asserted", "fact": "InCorridor", "source": {"kind": "domain"}},
+        {
+            "time": 21.15,
+            "event": "recognized",
+            "fact": "InRoom",
+            "source": "chronicle",
+            "chronicle": "InRoom",
+            "points": {"t4": 802},
+            "fact_time": 20.05,
+        },
+    ]
+    base = replay([Event.from_json(r) for r in rows], [OFFICE_RULES])
+    assert base.holds("InRoom") and not base.holds("InCorridor")
+    assert base.why("InRoom").valid_from == 20.05
