@@ -113,7 +113,9 @@ class Program:
             )
             static = static.replace("#defined form0/6.", "#defined form/7.")
             # small windows: plain joins of the intervals, no bucket index
+            static = re.sub(r"^(ivb|indexed)\(.*$", "", static, flags=re.MULTILINE)
             generated = re.sub(r", ivb\([^()]*(\([^()]*\))?[^()]*\)", "", self.generated())
+            generated = re.sub(r"^indexed(_fact)?\(.*$", "", generated, flags=re.MULTILINE)
             return "\n".join([static, generic_step_rules(), generated])
         steps = max((len(c.points) for c in self.chronicles), default=1) - 1
         return "\n".join(
