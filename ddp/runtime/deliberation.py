@@ -12,6 +12,7 @@ planner = "fast-downward"
 plan_timeout_s = 20.0                  # wall-clock limit of one planner call
 stop = true                            # stop the run when the goal is reached/unreachable
 at_door_m = [0.6, 0.9]                 # localization: enter / leave radius around a door
+corridor_margin_m = 0.3                # InCorridor when the pose re-enters the corridor (false: off)
 [deliberation.timeouts]                # per operator schema, simulated seconds
 go-in-rm = 40.0
 [deliberation.on_failure]              # believed when an operator fails (time-out, ...)
@@ -52,6 +53,7 @@ _KEYS = {
     "plan_timeout_s",
     "stop",
     "at_door_m",
+    "corridor_margin_m",
     "timeouts",
     "on_failure",
     "default_timeout_s",
@@ -72,6 +74,7 @@ class DeliberationConfig:
     plan_timeout_s: float | None = 20.0
     stop: bool = True
     at_door_m: tuple[float, float] = (0.6, 0.9)
+    corridor_margin_m: float | None = 0.3  # InCorridor on re-entering; None: off
     executor: ExecutorConfig = field(default_factory=ExecutorConfig)
 
     @classmethod
@@ -137,6 +140,9 @@ class DeliberationConfig:
             max_replans=int(data.get("max_replans", base.max_replans)),
         )
         limit = data.get("plan_timeout_s", 20.0)
+        margin = data.get("corridor_margin_m", 0.3)
+        if margin is not False and (not isinstance(margin, int | float) or margin < 0):
+            raise fail("corridor_margin_m", "'corridor_margin_m' must be >= 0 (m) or false")
         return cls(
             domain=path("domain"),  # type: ignore[arg-type]
             problem=path("problem"),  # type: ignore[arg-type]
@@ -147,6 +153,7 @@ class DeliberationConfig:
             plan_timeout_s=float(limit) if limit else None,
             stop=bool(data.get("stop", True)),
             at_door_m=(float(radius[0]), float(radius[1])),
+            corridor_margin_m=None if margin is False else float(margin),
             executor=executor,
         )
 
@@ -224,6 +231,11 @@ class Deliberation:
         self.belief_base = BeliefBase(config.rules, [*problem_vocabulary(problem), *door_facts])
         self._initial = [*initial_atoms(problem), *door_facts]
         self.localizer = DoorLocalizer(self.doors, *config.at_door_m)
+        self.corridor = None
+        if config.corridor_margin_m is not None and arena.corridor is not None:
+            from ddp.runtime.region_localization import CorridorLocalizer
+
+            self.corridor = CorridorLocalizer(arena.corridor, config.corridor_margin_m)
         self.matrix = InfluenceMatrix.load(
             config.influence, behaviors=behavior_names, operators=[a.name for a in problem.actions]
         )
@@ -364,6 +376,9 @@ class Deliberation:
             else:
                 reason = f"localization: {change.distance_m:.2f} m from door {change.door}"
                 self.retract(change.atom, time_s, reason)
+        if self.corridor is not None and self.corridor.update(pose):
+            where = {"region": "corridor", "pose": [round(float(v), 4) for v in pose]}
+            self.assert_external(Atom("InCorridor"), time_s, Source("localization", where))
 
     def _check_stop(self, time_s: float, state: Any) -> None:
         status = self.executor.status

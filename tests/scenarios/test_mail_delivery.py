@@ -3,6 +3,7 @@ and pymunk, the executor biasing behaviors. Each case states what must happen an
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import polars as pl
@@ -19,10 +20,10 @@ def events(run, kind: str) -> list[dict]:
 
 
 def fact_events(run, kind: str, fact: str | None = None) -> list[dict]:
-    rows = run.facts.filter(pl.col("event") == kind)
-    if fact is not None:
-        rows = rows.filter(pl.col("fact") == fact)
-    return rows.to_dicts()
+    """The facts.jsonl objects of one kind (and fact), with source and reason."""
+    lines = (run.run_dir / "facts.jsonl").read_text().splitlines()
+    rows = [json.loads(line) for line in lines if line]
+    return [r for r in rows if r["event"] == kind and (fact is None or r["fact"] == fact)]
 
 
 def believed_at_end(run) -> set[str]:
@@ -141,3 +142,36 @@ def test_unplugged_deliberation_still_runs_safely(ddp_run):
     assert run.status == "completed"
     # without advice the behaviors take the first wide door, as in Example 1
     assert run.first_time_in("rooma") is not None
+
+
+def mailroom_scenario(tmp_path: Path) -> Path:
+    """The mission started in the mail room (rooma) where the letter lies."""
+    root = MISSION.parents[1]
+    folder = tmp_path / "mailroom"
+    folder.mkdir()
+    text = (MISSION / "scenario.toml").read_text().replace('"../../', f'"{root}/')
+    text = text.replace('file = "arena.toml"', f'file = "{MISSION}/arena.toml"')
+    text = text.replace('start = "default"', 'start = "mailroom"')
+    text = text.replace('domain = "domain.pddl"', f'domain = "{MISSION}/domain.pddl"')
+    text = text.replace('problem = "problem.pddl"', f'problem = "{DATA}/mailroom_problem.pddl"')
+    (folder / "scenario.toml").write_text(text)
+    return folder
+
+
+DATA = Path(__file__).resolve().parent / "data"
+
+
+def test_leaving_a_room_ends_in_room(ddp_run, tmp_path):
+    """From the mail room: pick-up is symbolic, leave-rm takes the robot out (CloseToDoor
+    stimulated finds the door), the pose estimate back in the corridor gives InCorridor,
+    which retracts InRoom(rooma); then go-to-door(roomb) runs."""
+    run = ddp_run(mailroom_scenario(tmp_path), seed=0, seconds=25)
+    first = events(run, "plan")[0]["plan"]
+    assert first[:3] == ["pick-up(letter1, rooma)", "leave-rm(rooma)", "go-to-door(roomb)"]
+    done = [e["operator"] for e in events(run, "done")]
+    assert done[:2] == ["pick-up(letter1, rooma)", "leave-rm(rooma)"]
+    (gone,) = fact_events(run, "retracted", "InRoom(rooma)")
+    assert gone["reason"] == "superseded by InCorridor"
+    assert run.region_at(gone["time"]) == "corridor"
+    assert events(run, "operator")[2]["operator"] == "go-to-door(roomb)"
+    assert run.longest_contact_s() < 1.0

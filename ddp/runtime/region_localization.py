@@ -1,0 +1,44 @@
+"""Localization of the corridor: ``InCorridor`` when the pose estimate comes back into it.
+
+A belief source like door localization, from the dead-reckoning pose (never ground
+truth): when the estimate moves from outside the corridor polygon to well inside it
+(every point within ``margin_m`` of the pose is inside), the robot is believed to be in
+the corridor again — which, by the belief base's rules, ends being in a room. Nothing is
+said when the estimate leaves the corridor: that the robot is in a room is for the
+chronicles to recognize.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from ddp.sim.arena import point_in_polygon
+
+Point = tuple[float, float]
+
+
+class CorridorLocalizer:
+    """``update(pose)`` is True on the tick the estimate re-enters the corridor."""
+
+    def __init__(self, polygon: Sequence[Point], margin_m: float = 0.3) -> None:
+        self.polygon = [tuple(p) for p in polygon]
+        self.margin_m = margin_m
+        self.inside: bool | None = None  # unknown until the first pose
+
+    def _well_inside(self, x: float, y: float) -> bool:
+        m = self.margin_m
+        probes = ((x, y), (x + m, y), (x - m, y), (x, y + m), (x, y - m))
+        return all(point_in_polygon(px, py, self.polygon) for px, py in probes)
+
+    def update(self, pose_world: Sequence[float]) -> bool:
+        x, y = float(pose_world[0]), float(pose_world[1])
+        if self.inside is None:
+            self.inside = point_in_polygon(x, y, self.polygon)
+            return False
+        if self.inside:
+            self.inside = point_in_polygon(x, y, self.polygon)
+            return False
+        if self._well_inside(x, y):
+            self.inside = True
+            return True
+        return False
