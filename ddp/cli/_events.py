@@ -36,6 +36,8 @@ def describe_event(event: dict[str, Any]) -> str:
 
 def _source(source: dict[str, Any]) -> str | None:
     kind = source.get("kind")
+    if kind == "localization" and "region" in source:
+        return f"localization: the pose estimate is in the {source['region']}"
     if kind == "localization":
         return f"localization, {source.get('distance_m', '?')} m from {source.get('door', '?')}"
     if kind == "rule":

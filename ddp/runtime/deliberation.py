@@ -217,6 +217,7 @@ class Deliberation:
     ) -> None:
         from ddp.beliefbase.base import BeliefBase
         from ddp.beliefbase.localization import Door, DoorLocalizer
+        from ddp.planning.state import initial_atoms, problem_vocabulary
         from ddp.runtime.influence import InfluenceMatrix
 
         self.config = config
@@ -224,8 +225,6 @@ class Deliberation:
             config.domain, config.problem, config.planner, config.plan_timeout_s
         )
         problem = self.planner.problem
-        from ddp.planning.state import initial_atoms, problem_vocabulary
-
         self.doors = [Door.from_arena(d) for d in arena.doors]
         door_facts = [Atom("DoorOf", (d.name, d.room)) for d in self.doors]
         self.belief_base = BeliefBase(config.rules, [*problem_vocabulary(problem), *door_facts])
@@ -257,7 +256,6 @@ class Deliberation:
             config=config.executor,
             parameters=self.planner.parameters,
         )
-        self._stop_at: float | None = None
 
     # -- what the executor sees of the beliefs (every change logged) ----------------------
     def atoms(self) -> list[Atom]:

@@ -101,7 +101,6 @@ class Executor:
         log: Callable[[dict], None],
         config: ExecutorConfig | None = None,
         parameters: Callable[[str], Sequence[str]] | None = None,
-        source: Any = None,
     ) -> None:
         self.beliefs = beliefs
         self.plan_fn = plan_fn
@@ -111,7 +110,6 @@ class Executor:
         self.log = log
         self.config = config or ExecutorConfig()
         self.parameters = parameters
-        self.source = source
         self.steps: list[GroundOperator] = []
         self.index = 0  # first step not yet finished or skipped
         self.current: int | None = None
@@ -164,7 +162,7 @@ class Executor:
         if self._pending:
             reason = "; ".join(self._pending)
             self._pending.clear()
-            return self._replan(time_s, reason, believed, first=not self.steps)
+            return self._replan(time_s, reason, believed, first=not self.plan_seconds)
         if self._goal_holds(believed):
             if self.current is not None:
                 op = self.steps[self.current]
@@ -358,7 +356,7 @@ class Executor:
         event = {
             "time": time_s,
             "event": PLAN,
-            "reason": reason if not first else "initial plan",
+            "reason": "initial plan" if first and reason == "initial plan" else reason,
             "status": result.status,
             "plan": [s.name for s in result.steps],
             "goal": [str(g) for g in self.goals],
