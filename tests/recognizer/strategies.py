@@ -220,10 +220,32 @@ def fact_cases(draw: st.DrawFn) -> tuple[Case, list]:
     return Case(case.data, case.params, (chron,), case.dt_s), facts
 
 
+def merged(facts) -> list:
+    """The same fact intervals with overlapping or adjacent ones of one atom joined: a belief
+    base holds an atom or not, so online it is asserted once per maximal interval."""
+    by_atom: dict[tuple, list[tuple[int, float]]] = {}
+    for pred, args, start, end in facts:
+        by_atom.setdefault((pred, args), []).append((start, float("inf") if end is None else end))
+    out = []
+    for (pred, args), spans in by_atom.items():
+        spans.sort()
+        cur_s, cur_e = spans[0]
+        for s, e in spans[1:]:
+            if s <= cur_e + 1:
+                cur_e = max(cur_e, e)
+            else:
+                out.append((pred, args, cur_s, cur_e))
+                cur_s, cur_e = s, e
+        out.append((pred, args, cur_s, cur_e))
+    return [(p, a, s, None if e == float("inf") else int(e)) for p, a, s, e in out]
+
+
 def run_online_with_facts(chronicles, case: Case, facts) -> list:
     """Like :func:`run_online`, asserting each fact at its start tick (before that tick's
-    push) and retracting it right after the push of its end tick."""
+    push) and retracting it right after the push of its end tick (intervals merged first)."""
     from ddp.recognizer import OnlineRecognizer
+
+    facts = merged(facts)
 
     rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
     rows = np.column_stack([case.data[s] for s in case.signals])
