@@ -380,6 +380,8 @@ class Deliberation:
 
     def _check_stop(self, time_s: float, state: Any) -> None:
         status = self.executor.status
+        if time_s <= state.extras.get("hold_until_s", -1.0):  # e.g. a new goal still to come
+            return
         if self.config.stop and status in ("reached", "unreachable"):
             state.request_stop(f"goal {status}: {self.executor.reason}")
 

@@ -136,6 +136,11 @@ class TimedFaults:
         self.new_goal = new_goal
         self.fact = fact
 
+    def on_start(self, state: Any) -> None:
+        # the run must not stop at the goal before the last timed event has happened
+        times = [event[0] for event in (self.new_goal, self.fact) if event is not None]
+        state.extras["hold_until_s"] = max(times, default=0.0)
+
     def on_tick(self, tick: int, time_s: float, state: Any) -> None:
         delib = state.extras.get("deliberation")
         if delib is None:

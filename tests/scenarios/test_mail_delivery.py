@@ -123,10 +123,11 @@ def test_large_odometry_drift_ends_in_a_clear_failure(ddp_run, seed):
     assert run.longest_contact_s() < 2.0
 
 
-def test_new_goal_mid_run_replans_and_is_reached(ddp_run):
-    run = ddp_run(MISSION, seed=0, faults={"new_goal": "Delivered(letter2)@10"})
+@pytest.mark.parametrize("at", [10.0, 40.0])  # on the way, and after the first goal held
+def test_new_goal_mid_run_replans_and_is_reached(ddp_run, at):
+    run = ddp_run(MISSION, seed=0, faults={"new_goal": f"Delivered(letter2)@{at:g}"})
     (replan,) = events(run, "replan")
-    assert replan["reason"] == "new goal Delivered(letter2)" and 10.0 <= replan["time"] < 10.1
+    assert replan["reason"] == "new goal Delivered(letter2)" and at <= replan["time"] < at + 0.1
     plans = events(run, "plan")
     assert len(plans) == 2 and "deliver(letter2, roomb)" in plans[1]["plan"]
     assert plans[1]["goal"] == ["Delivered(letter1)", "Delivered(letter2)"]
