@@ -114,7 +114,7 @@ class Program:
             static = static.replace("#defined form0/6.", "#defined form/7.")
             # small windows: plain joins of the intervals, no bucket index
             static = re.sub(r"^(ivb|indexed)\(.*$", "", static, flags=re.MULTILINE)
-            generated = re.sub(r", ivb\([^()]*(\([^()]*\))?[^()]*\)", "", self.generated())
+            generated = _drop_literals(self.generated(), ", ivb(")
             generated = re.sub(r"^indexed(_fact)?\(.*$", "", generated, flags=re.MULTILINE)
             return "\n".join([static, generic_step_rules(), generated])
         steps = max((len(c.points) for c in self.chronicles), default=1) - 1
@@ -130,6 +130,22 @@ class Program:
             if c.name == name:
                 return c
         raise KeyError(name)
+
+
+def _drop_literals(text: str, opening: str) -> str:
+    """``text`` without the literals that start with ``opening`` (balanced parentheses)."""
+    out, i = [], 0
+    while (j := text.find(opening, i)) >= 0:
+        out.append(text[i:j])
+        depth, k = 0, j + len(opening) - 1
+        while True:
+            depth += {"(": 1, ")": -1}.get(text[k], 0)
+            k += 1
+            if depth == 0:
+                break
+        i = k
+    out.append(text[i:])
+    return "".join(out)
 
 
 def q(text: str) -> str:

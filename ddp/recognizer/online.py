@@ -193,18 +193,27 @@ class OnlineRecognizer:
 
     # ------------------------------------------------------------------ belief-base facts
     def assert_fact(self, predicate: str, args: tuple[str, ...], start_tick: int) -> None:
-        """``predicate(args)`` holds from ``start_tick`` on (until retracted)."""
+        """``predicate(args)`` holds from ``start_tick`` on (until retracted).
+
+        Assertions of an atom that already holds are counted: it holds until each of
+        them is retracted (the union of the intervals, as offline).
+        """
         spans = self._facts.setdefault((predicate, tuple(args)), [])
-        if not spans or spans[-1][1] is not None:
-            spans.append([start_tick, None])
+        if spans and spans[-1][1] is None:
+            spans[-1][2] += 1
+            spans[-1][0] = min(spans[-1][0], start_tick)
+        else:
+            spans.append([start_tick, None, 1])
             self._dirty = True
 
     def retract_fact(self, predicate: str, args: tuple[str, ...], end_tick: int) -> None:
-        """``predicate(args)`` held up to and including ``end_tick``."""
+        """``predicate(args)`` held up to and including ``end_tick`` (one assertion less)."""
         spans = self._facts.get((predicate, tuple(args)))
         if spans and spans[-1][1] is None:
-            spans[-1][1] = end_tick
-            self._dirty = True
+            spans[-1][2] -= 1
+            if spans[-1][2] == 0:
+                spans[-1][1] = end_tick
+                self._dirty = True
 
     # ------------------------------------------------------------------------- per tick
     def push(self, values: Sequence[float] | np.ndarray) -> list[Occurrence]:
@@ -324,7 +333,7 @@ class OnlineRecognizer:
 
     def _fact_intervals(self, horizon: int) -> Iterable[FactInterval]:
         for (pred, args), spans in self._facts.items():
-            for start, end in spans:
+            for start, end, _ in spans:
                 yield FactInterval(pred, args, start, horizon if end is None else end)
 
     def _on_events(self, t: int) -> list[Occurrence]:
@@ -456,7 +465,10 @@ class OnlineRecognizer:
             else:
                 chronicles = ChronicleSet(tuple(self.chronicles[n] for n in key))
                 program = compile_chronicles(chronicles, self.dt_s)
-                hit = (program, {self._index[(ch.signal, ch.params)]: ch.name for ch in program.channels})
+                hit = (
+                    program,
+                    {self._index[(ch.signal, ch.params)]: ch.name for ch in program.channels},
+                )
             self._joint[key] = hit
         return hit
 
