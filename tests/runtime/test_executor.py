@@ -147,17 +147,21 @@ def test_whole_mission_done_by_effects(problem) -> None:
     assert h.executor.status == "reached"
 
 
-def test_achieved_operator_is_skipped(problem) -> None:
+def test_current_operator_achieved_at_once_is_done(problem) -> None:
     h = Harness(problem, START, [PLAN])
     h.step(0.0)
-    # the robot turns out to be at doorb already: go-to-door's effect holds
+    # the first localization fix: the robot is at doorb already
     h.step(0.025, add=["At(doorb)", "CloseTo(roomb)"])
-    h2 = Harness(problem, {*START, "CloseTo(roomb)"}, [PLAN])
-    h2.step(0.0)
-    assert ("skip", "go-to-door(roomb)") in h2.kinds()
-    assert h2.kinds()[-1] == ("operator", "go-in-rm(roomb, doorb)")
-    skip = next(e for e in h2.events if e["event"] == "skip")
-    assert "CloseTo(roomb)" in skip["reason"]
+    assert h.kinds()[-2:] == [("done", "go-to-door(roomb)"), ("operator", "go-in-rm(roomb, doorb)")]
+
+
+def test_achieved_step_is_skipped(problem) -> None:
+    # a plan made for the corridor, while CloseTo(roomb) already holds
+    h = Harness(problem, {*START, "CloseTo(roomb)"}, [PLAN])
+    h.step(0.0)
+    assert h.kinds()[1:] == [("skip", "go-to-door(roomb)"), ("operator", "go-in-rm(roomb, doorb)")]
+    skip = next(e for e in h.events if e["event"] == "skip")
+    assert "effects already hold: CloseTo(roomb)" in skip["reason"]
 
 
 def test_opportunism_jumps_to_a_later_step(problem) -> None:
@@ -228,16 +232,11 @@ def test_serious_change_replans(problem) -> None:
 def test_replans_are_bounded(problem) -> None:
     h = Harness(problem, START, [PLAN] * 10, max_replans=2)
     h.step(0.0)
-    for k in range(4):
-        h.step(
-            1.0 + k,
-            remove=["Carrying(letter1)"] if k % 2 == 0 else (),
-            add=["Carrying(letter1)"] if k % 2 else (),
-        )
-        h.beliefs.change(remove=["Carrying(letter1)"])
-        h.executor.notify()
-        h.step(1.5 + k)
+    for k in range(4):  # every new plan at once loses a fact it relies on
+        h.step(1.0 + k, remove=["Carrying(letter1)"])
+        h.beliefs.change(add=["Carrying(letter1)"])
     assert h.executor.status == "unreachable"
+    assert len([e for e in h.events if e["event"] == "replan"]) == 3
     assert "gave up after 2 replans" in h.events[-1]["reason"]
 
 
