@@ -137,6 +137,8 @@ class OnlineRecognizer:
     ) -> None:
         signals = list(signals)
         check_signals(chronicles, signals)
+        self.signals = signals
+        self._n_signals = len(signals)
         self.chronicles = chronicles
         self.dt_s = dt_s
         self.program = compile_chronicles(chronicles, dt_s)
@@ -221,7 +223,13 @@ class OnlineRecognizer:
         t = self.tick = self.tick + 1
         k = self._k
         buf = self._bufs[t & 1]
-        np.take(np.asarray(values, dtype=np.float64), self._cols, out=buf[:k])
+        row = np.asarray(values, dtype=np.float64)
+        if row.shape != (self._n_signals,):
+            self.tick -= 1
+            raise ValueError(
+                f"push expects {self._n_signals} values (one per signal), got shape {row.shape}"
+            )
+        np.take(row, self._cols, out=buf[:k])
         np.negative(buf[:k], out=buf[k:])
         flags = buf >= self._thr
         diff = flags != self._flags
