@@ -1,6 +1,6 @@
 """The mail-delivery mission over several seeds: wall time, simulated time, plan latency.
 
-    python benchmarks/mail_delivery.py [--seeds 5] [--fault door_closed ...]
+    python benchmarks/mail_delivery.py [SCENARIO] [--seeds 5] [--fault door_closed ...]
 
 Prints one row per seed (goal status, simulated seconds to the goal, wall seconds of the
 whole run, speed-up over real time, planner calls and their logged wall time) and a
@@ -21,6 +21,7 @@ MISSION = Path(__file__).resolve().parents[1] / "examples" / "mail_delivery"
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", default=str(MISSION), help="folder or .toml")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--fault", action="append", default=[], help="NAME[=VALUE]")
     args = parser.parse_args()
@@ -37,7 +38,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for seed in range(args.seeds):
             start = time.perf_counter()
-            run = run_scenario(MISSION, seed=seed, out=Path(tmp) / f"s{seed}", faults=faults)
+            run = run_scenario(args.scenario, seed=seed, out=Path(tmp) / f"s{seed}", faults=faults)
             wall = time.perf_counter() - start
             plans = [e["seconds"] for e in run.plan_events if e["event"] == "plan"]
             walls.append(wall)

@@ -145,34 +145,30 @@ def test_unplugged_deliberation_still_runs_safely(ddp_run):
     assert run.first_time_in("rooma") is not None
 
 
-def mailroom_scenario(tmp_path: Path) -> Path:
-    """The mission started in the mail room (rooma) where the letter lies."""
-    root = MISSION.parents[1]
-    folder = tmp_path / "mailroom"
-    folder.mkdir()
-    text = (MISSION / "scenario.toml").read_text().replace('"../../', f'"{root}/')
-    text = text.replace('file = "arena.toml"', f'file = "{MISSION}/arena.toml"')
-    text = text.replace('start = "default"', 'start = "mailroom"')
-    text = text.replace('domain = "domain.pddl"', f'domain = "{MISSION}/domain.pddl"')
-    text = text.replace('problem = "problem.pddl"', f'problem = "{DATA}/mailroom_problem.pddl"')
-    (folder / "scenario.toml").write_text(text)
-    return folder
+MAILROOM = MISSION / "mailroom.toml"
 
 
-DATA = Path(__file__).resolve().parent / "data"
-
-
-def test_leaving_a_room_ends_in_room(ddp_run, tmp_path):
-    """From the mail room: pick-up is symbolic, leave-rm takes the robot out (CloseToDoor
+@pytest.mark.parametrize("seed", [0, 1])
+def test_mission_from_the_mail_room(ddp_run, seed):
+    """pick-up is symbolic; leave-rm takes the robot out of the mail room (CloseToDoor
     stimulated finds the door), the pose estimate back in the corridor gives InCorridor,
-    which retracts InRoom(rooma); then go-to-door(roomb) runs."""
-    run = ddp_run(mailroom_scenario(tmp_path), seed=0, seconds=25)
-    first = events(run, "plan")[0]["plan"]
-    assert first[:3] == ["pick-up(letter1, rooma)", "leave-rm(rooma)", "go-to-door(roomb)"]
-    done = [e["operator"] for e in events(run, "done")]
-    assert done[:2] == ["pick-up(letter1, rooma)", "leave-rm(rooma)"]
-    (gone,) = fact_events(run, "retracted", "InRoom(rooma)")
+    which retracts InRoom(mailroom); then the corridor mission as before."""
+    run = ddp_run(MAILROOM, seed=seed)
+    plan = [
+        "pick-up(letter1, mailroom)",
+        "leave-rm(mailroom)",
+        "go-to-door(roomb)",
+        "go-in-rm(roomb, doorb)",
+        "deliver(letter1, roomb)",
+    ]
+    assert events(run, "plan")[0]["plan"] == plan
+    assert [e["operator"] for e in events(run, "done")] == plan
+    assert run.summary["goal_status"] == "reached"
+    (gone,) = fact_events(run, "retracted", "InRoom(mailroom)")
     assert gone["reason"] == "superseded by InCorridor"
-    assert run.region_at(gone["time"]) == "corridor"
-    assert events(run, "operator")[2]["operator"] == "go-to-door(roomb)"
+    assert run.region_at(0.0) == "mailroom" and run.region_at(gone["time"]) == "corridor"
+    (inside,) = fact_events(run, "accepted", "InRoom(roomb)")
+    assert run.region_at(inside["time"]) == "roomb"
+    end = believed_at_end(run)
+    assert {f for f in end if f.startswith("InRoom(")} == {"InRoom(roomb)"}
     assert run.longest_contact_s() < 1.0
