@@ -32,6 +32,7 @@ from ddp.recognizer.qualitative import H, L, M
 
 DEFAULT_HORIZON_S = 600.0
 _NEVER = np.iinfo(np.int64).max
+KEEP_LATEST = 4  # runs and edges per channel kept whatever their age
 
 
 @dataclass
@@ -311,16 +312,21 @@ class OnlineRecognizer:
 
     # ------------------------------------------------------------------- recognition
     def _forget(self, t: int) -> None:
+        """Drop runs, edges and fact intervals that ended before the horizon, except the
+        latest few of each channel (``KEEP_LATEST``) and the latest interval of each fact:
+        a point no bound ties to the recognition point may still need them."""
         old = t - self._keep
+        m = KEEP_LATEST
         for c in range(len(self._runs)):
             runs = self._runs[c]
-            if runs and runs[0].end is not None and runs[0].end < old:
-                self._runs[c] = [r for r in runs if r.end is None or r.end >= old]
-                self._edges[c] = [
-                    e for e in self._edges[c] if e.target.end is None or e.target.end >= old
-                ]
+            if len(runs) > m and runs[0].end is not None and runs[0].end < old:
+                self._runs[c] = [r for r in runs[:-m] if r.end is None or r.end >= old] + runs[-m:]
+            edges = self._edges[c]
+            if len(edges) > m and edges[0].target.end is not None and edges[0].target.end < old:
+                recent = [e for e in edges[:-m] if e.target.end is None or e.target.end >= old]
+                self._edges[c] = recent + edges[-m:]
         for spans in self._facts.values():
-            spans[:] = [s for s in spans if s[1] is None or s[1] >= old]
+            spans[:-1] = [s for s in spans[:-1] if s[1] is None or s[1] >= old]
         for key in [k for k, tick in self._reported.items() if tick < old]:
             del self._reported[key]
 
