@@ -54,6 +54,25 @@ def main() -> None:
         f"{statistics.median(latencies):.3f} s, max {max(latencies):.3f} s over "
         f"{len(latencies)} calls"
     )
+    print()
+    phase_costs(args.scenario)
+
+
+def phase_costs(scenario: str, seed: int = 1) -> None:
+    """Per-tick cost of each loop phase, with and without the deliberative hook."""
+    from ddp.scenario import build, load_scenario
+
+    sc = load_scenario(scenario)
+    cases = (("behaviors + recognition", ("deliberation", "faults")), ("with deliberation", ()))
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, (label, skip) in enumerate(cases):
+            parts = build(
+                sc, seed, Path(tmp) / f"p{k}", clock=time.perf_counter, skip_sections=skip
+            )
+            result = parts.loop.run(27.0)
+            per_tick = {name: 1e6 * v / result.ticks for name, v in result.timings_s.items()}
+            text = ", ".join(f"{name} {v:.0f}" for name, v in per_tick.items())
+            print(f"{label:<24} µs/tick: {text} (total {sum(per_tick.values()):.0f})")
 
 
 if __name__ == "__main__":
