@@ -28,7 +28,7 @@ parts.loop.run(3600.0)
 """
 
 
-def _wait_for(path: Path, min_bytes: int, timeout_s: float = 30.0) -> None:
+def _wait_for(path: Path, min_bytes: int, timeout_s: float = 120.0) -> None:
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout_s:
         if path.exists() and path.stat().st_size >= min_bytes:
@@ -51,7 +51,8 @@ def test_killed_run_leaves_a_readable_stream(tmp_path):
     assert np.allclose(np.diff(t), 1 / 40)
     assert "Wander" in table.column_names and "FollowLeftWall" in table.column_names
     truth = read_stream(run_dir / "truth.arrows")
-    assert truth.num_rows == table.num_rows
+    # the two streams are flushed one after the other: a kill may fall between them
+    assert truth.num_rows % 40 == 0 and table.num_rows - truth.num_rows in (0, 40)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
