@@ -465,6 +465,7 @@ def write_run_json(parts: Parts, seed: int, result: Any) -> dict:
         "seconds": result.time_s,
         "status": result.status,
         "summary": summary,
+        **parts.loop.state.extras.get("run_meta", {}),  # e.g. the belief rules of the run
     }
     (parts.run_dir / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
     return meta

@@ -29,6 +29,7 @@ the executor's decisions to ``plan.jsonl``, each line as it happens.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -318,6 +319,10 @@ class Deliberation:
     def on_start(self, state: Any) -> None:
         self.state = state
         state.extras["deliberation"] = self
+        # run.json lists the belief rules, so that `ddp shell RUN_DIR` decides as the run did
+        base = Path(state.run_dir).resolve() if state.run_dir is not None else Path.cwd()
+        rules = [os.path.relpath(p.resolve(), base) for p in self.config.rules]
+        state.extras["run_meta"] = {"rules": rules}
         events = self.belief_base.seed(
             self._initial, 0.0, Source("domain", {"problem": self.planner.problem.name})
         )

@@ -359,7 +359,7 @@ class Executor:
             "reason": "initial plan" if first and reason == "initial plan" else reason,
             "status": result.status,
             "plan": [s.name for s in result.steps],
-            "goal": [str(g) for g in self.goals],
+            "goals": [str(g) for g in self.goals],
             "planner": result.planner,
             "seconds": round(result.seconds, 6),
         }

@@ -218,7 +218,7 @@ def test_new_goal_replans(problem) -> None:
     h.step(4.0)
     replan = [e for e in h.events if e["event"] == "replan"]
     assert len(replan) == 1 and "new goal InRoom(roomb)" in replan[0]["reason"]
-    assert h.events[-2]["goal"] == ["Delivered(letter1)", "InRoom(roomb)"]
+    assert h.events[-2]["goals"] == ["Delivered(letter1)", "InRoom(roomb)"]
 
 
 def test_serious_change_replans(problem) -> None:

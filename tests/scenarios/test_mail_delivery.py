@@ -130,7 +130,7 @@ def test_new_goal_mid_run_replans_and_is_reached(ddp_run, at):
     assert replan["reason"] == "new goal Delivered(letter2)" and at <= replan["time"] < at + 0.1
     plans = events(run, "plan")
     assert len(plans) == 2 and "deliver(letter2, roomb)" in plans[1]["plan"]
-    assert plans[1]["goal"] == ["Delivered(letter1)", "Delivered(letter2)"]
+    assert plans[1]["goals"] == ["Delivered(letter1)", "Delivered(letter2)"]
     assert run.summary["goal_status"] == "reached"
     assert {"Delivered(letter1)", "Delivered(letter2)"} <= believed_at_end(run)
 
