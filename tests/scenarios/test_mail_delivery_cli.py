@@ -100,3 +100,21 @@ def test_shell_after_the_run_answers_on_the_live_belief_base(tmp_path):
     assert "executor" in out  # the source of Delivered(letter1)
     assert "done deliver(letter1, roomb)" in out
     assert "Delivered(letter1)" in out.split("done deliver(letter1, roomb)")[-1]
+
+
+def test_run_directory_replays_in_ddp_shell(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", str(MISSION), "--quiet", "--no-plots", "--out", str(out)]) == 0
+    done = subprocess.run(
+        [sys.executable, "-m", "ddp", "shell", str(out)],
+        input="goals\nplan\nassert InRoom(rooma).\n",
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "Delivered(letter1)"  # the goals, from plan.jsonl
+    assert "deliver(letter1, roomb)" in lines
+    # run.json lists the office rules: the robot is at doorb, so InRoom(rooma) is rejected
+    assert "rejected" in lines[-1] and "InRoom(rooma)" in lines[-1]
