@@ -46,7 +46,9 @@ def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) 
 )
 @click.option("--no-plots", is_flag=True, help="Skip the activation and trajectory pictures.")
 @click.option("--gif", is_flag=True, help="Also write an animated trajectory.gif.")
-@click.option("--json", "as_json", is_flag=True, help="Print run.json to stdout.")
+@click.option(
+    "--json", "as_json", is_flag=True, help="Events as JSON lines on stdout, run.json last."
+)
 @click.option("--quiet", is_flag=True, help="No progress bar, no event lines.")
 @click.option(
     "--fault",
