@@ -99,3 +99,11 @@ def test_signal_order_extra_columns_and_plain_lists_do_not_matter(data, case):
         got += online.push([float(columns[s][i]) for s in order])
     got += online.finish()
     assert sorted(map(key, got)) == expect
+
+
+@given(cases(min_ticks=25, max_ticks=60))
+def test_online_with_coarse_ticks(case):
+    """At 30 s per tick, 25-60 ticks span longer than any fixed look-back of minutes:
+    whatever the online recognizer forgets must not change a result."""
+    case = Case(case.data, case.params, case.chrons, 30.0)
+    check_online(case, load_text(ref.render(case.chrons, case.params, case.dt_s)))
