@@ -264,9 +264,13 @@ def _compile_one(
         xout = [ids[key] for key in pair[k]] if k < len(c.points) - 1 else []
         body = [f"bind({name}, {bterm})"]
         for n, fam in enumerate(fams):
-            body.append(f"ivl({fam}, R{n}, S{n}, E{n})")
-            if len(fams) > 1:
+            # the first interval binds the bucket; the others are looked up in it
+            if n > 0:
                 body.append(f"ivb({fam}, R{n}, Bk)")
+            body.append(f"ivl({fam}, R{n}, S{n}, E{n})")
+            if n == 0 and len(fams) > 1:
+                body.append(f"ivb({fam}, R{n}, Bk)")
+            if len(fams) > 1:
                 indexed[fam] = None
         lo, hi = "S0", "E0"
         for n in range(1, len(fams)):

@@ -1,11 +1,13 @@
 % --- step @K -> @J: from the pieces of point @K to the pieces of point @J ---------------
 % Within a class Y (the runs and edges points @K and @J share), piece [A, Z] of point @K
 % gives the latest p_@K < z for z in [A+1, A'], A' the start of the class's next piece.
-top@K(C, B, Y, M) :- piece@K(C, B, _, _, Y), M = #max { A : piece@K(C, B, A, _, Y) }.
+% (Not for a recognition point: its pieces all share one class.)
+top@K(C, B, Y, M) :- piece@K(C, B, _, _, Y), last(C, N), @K < N,
+    M = #max { A : piece@K(C, B, A, _, Y) }.
 next@K(C, B, A, A2) :- piece@K(C, B, A, _, Y), top@K(C, B, Y, M), A < M,
     A2 = #min { A3 : piece@K(C, B, A3, _, Y), A3 > A }.
 range@K(C, B, A, A2, Y) :- next@K(C, B, A, A2), piece@K(C, B, A, _, Y).
-range@K(C, B, A, inf, Y) :- top@K(C, B, Y, A), last(C, N), @K < N.
+range@K(C, B, A, inf, Y) :- top@K(C, B, Y, A).
 
 % That range met with the admissible intervals of point @J in the class: a tracking part
 % (p_@K = z - 1, for z <= Z+1) and a constant part (p_@K = Z, the piece's last tick).
