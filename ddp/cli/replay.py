@@ -67,6 +67,7 @@ def replay(
 
 def _online(activation_log, chronicles) -> list:
     import numpy as np
+    from rich.console import Console
     from rich.progress import Progress
 
     from ddp.recognizer import OnlineRecognizer
@@ -76,7 +77,7 @@ def _online(activation_log, chronicles) -> list:
     time0 = float(activation_log.frame.get_column("time")[0])
     found = []
     show = sys.stderr.isatty() and len(rows) > 20_000
-    with Progress(disable=not show, transient=True) as progress:
+    with Progress(console=Console(stderr=True), disable=not show, transient=True) as progress:
         task = progress.add_task("replaying", total=len(rows))
         for i, row in enumerate(rows):
             found.extend(rec.push(row))
