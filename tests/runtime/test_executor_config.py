@@ -38,14 +38,14 @@ def test_mission_section_is_read() -> None:
     assert config.executor.timeout_for("go-in-rm") == 40.0
     assert config.executor.timeout_for("deliver") == config.executor.default_timeout_s
     assert config.executor.failure_beliefs == {"go-in-rm": ["Blocked(?d)"]}
-    assert config.at_door_m == (1.2, 1.5)
+    assert config.at_door_m == (1.3, 1.6)
 
 
 @pytest.mark.parametrize(
     ("replace", "start", "message"),
     [
         (('planner = "fast-downward"', 'plannr = "x"'), "plannr", "unknown key 'plannr'"),
-        (("at_door_m = [1.2, 1.5]", "at_door_m = [2.0, 1.0]"), "at_door_m", "radii"),
+        (("at_door_m = [1.3, 1.6]", "at_door_m = [2.0, 1.0]"), "at_door_m", "radii"),
         (("go-in-rm = 40.0", "go-in-rm = -1"), "go-in-rm", "positive number"),
         (('problem = "problem.pddl"', 'problem = "nope.pddl"'), "problem", "not found"),
     ],
