@@ -41,13 +41,13 @@ def replay(
     chronicle using a signal the log lacks).
     """
     from ddp.logio import read_log
-    from ddp.recognizer import load_chronicles, recognize
+    from ddp.recognizer import load_chronicles
     from ddp.recognizer.matching import check_signals
 
     chronicles = load_chronicles(chronicle_files)
     activation_log = read_log(log)
     check_signals(chronicles, activation_log.signals, activation_log.path)
-    occs = _online(activation_log, chronicles) if online else recognize(activation_log, chronicles)
+    occs = _online(activation_log, chronicles) if online else _offline(activation_log, chronicles)
     if plot_path:
         from ddp.recognizer.plot import plot_activations
 
@@ -63,6 +63,20 @@ def replay(
         click.echo("ddp replay: no occurrence", err=True)
         return 1
     return 0
+
+
+def _offline(activation_log, chronicles) -> list:
+    from rich.console import Console
+
+    from ddp.recognizer import recognize
+
+    console = Console(stderr=True)
+    if not (sys.stderr.isatty() and activation_log.n_ticks > 100_000):
+        return recognize(activation_log, chronicles)
+    with console.status(
+        f"recognizing {len(chronicles)} chronicles on {activation_log.n_ticks} ticks"
+    ):
+        return recognize(activation_log, chronicles)
 
 
 def _online(activation_log, chronicles) -> list:
