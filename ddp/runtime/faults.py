@@ -2,7 +2,8 @@
 
 ```toml
 [faults]
-door_closed = "doorb"              # a leaf closes the door (true: the goal room's door)
+door_closed = "doorb"              # a leaf closes the door (true: the goal room's door;
+                                   # a list or "doorb,doorc" closes several)
 door_blocked = "doorb"             # a box stands in the doorway (true: the goal room's door)
 odometry_drift = 3.0               # odometry noise x3 (true: x3; dead reckoning drifts faster)
 new_goal = "Delivered(letter2)@15" # a goal asserted from outside at 15 s (or {at, goal})
@@ -84,7 +85,8 @@ def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
     for key in ("door_closed", "door_blocked"):
         if key not in data or data[key] is False:
             continue
-        names = goal_doors(scenario) if data[key] is True else [str(data[key])]
+        value = data[key]
+        names = goal_doors(scenario) if value is True else [str(v) for v in _listed(value)]
         known = {d.name for d in arena.doors}
         if not names or any(n not in known for n in names):
             raise _fail(
@@ -112,6 +114,13 @@ def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
             odom_turn_frac=noise.odom_turn_frac * factor,
         )
     return arena, noise
+
+
+def _listed(value: Any) -> list[Any]:
+    """A door name, a list of them, or ``"doorb,doorc"`` from the command line."""
+    if isinstance(value, list):
+        return value
+    return [v.strip() for v in str(value).split(",") if v.strip()]
 
 
 def _timed(scenario: Any, key: str, field: str) -> tuple[float, str] | None:

@@ -90,6 +90,7 @@ def test_unknown_fault_is_reported_at_its_line(tmp_path) -> None:
 def test_cli_fault_syntax() -> None:
     assert parse_cli_fault("door_closed") == ("door_closed", True)
     assert parse_cli_fault("door-closed=doorc") == ("door_closed", "doorc")
+    assert parse_cli_fault("door_closed=doorb,doorc") == ("door_closed", "doorb,doorc")
     assert parse_cli_fault("odometry_drift=8") == ("odometry_drift", 8.0)
     assert parse_cli_fault("new_goal=Delivered(letter2)@10") == (
         "new_goal",

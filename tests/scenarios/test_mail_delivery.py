@@ -98,6 +98,23 @@ def test_impassable_door_makes_the_goal_unreachable(ddp_run, fault):
     assert run.longest_contact_s() < 2.0
 
 
+def test_time_out_at_a_closed_door_makes_the_goal_unreachable(ddp_run):
+    """doorc closed too, so the robot cannot go elsewhere: go-in-rm(roomb, doorb) runs into
+    its time-out, the failure is believed and the replan finds no plan."""
+    run = ddp_run(MISSION, seed=1, seconds=150, faults={"door_closed": ["doorb", "doorc"]})
+    (replan,) = events(run, "replan")
+    assert replan["reason"].startswith("time-out: go-in-rm(roomb, doorb) ran 40.0 s")
+    (blocked,) = fact_events(run, "asserted", "Blocked(doorb)")
+    assert blocked["source"] == {
+        "kind": "executor",
+        "operator": "go-in-rm(roomb, doorb)",
+        "why": "the operator failed",
+    }
+    assert run.summary["goal_status"] == "unreachable"
+    assert all(run.first_time_in(r) is None for r in ("roomb", "roomc"))
+    assert run.longest_contact_s() < 2.0
+
+
 def test_moderate_odometry_drift_stays_within_localization_tolerance(ddp_run):
     run = ddp_run(MISSION, seed=1, faults={"odometry_drift": 3.0})
     assert run.summary["goal_status"] == "reached"
