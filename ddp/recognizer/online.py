@@ -230,12 +230,12 @@ class OnlineRecognizer:
             raise ValueError(
                 f"push expects {self._n_signals} values (one per signal), got shape {row.shape}"
             )
-        np.take(row, self._cols, out=buf[:k])
+        row.take(self._cols, out=buf[:k])
         np.negative(buf[:k], out=buf[k:])
         flags = buf >= self._thr
         diff = flags != self._flags
         changed = None
-        if t == 0 or diff.any():
+        if t == 0 or np.count_nonzero(diff):
             changed = np.arange(k) if t == 0 else np.flatnonzero(diff[:k] | diff[k:])
             self._changes(changed, flags, t)
         # running max of x and -x since the last valid run ended: the edges' monotonicity
@@ -247,7 +247,7 @@ class OnlineRecognizer:
         self._prev = buf
         if t >= self._next_valid:
             now_valid = self._valid_at == t
-            if now_valid.any():
+            if np.count_nonzero(now_valid):
                 self._validate(np.flatnonzero(now_valid), t)
             pending = self._valid_at[self._valid_at > t]
             self._next_valid = int(pending.min()) if pending.size else _NEVER
