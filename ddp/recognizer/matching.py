@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import atexit
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -166,6 +167,9 @@ def solve(program: Program, facts_text: str, unrolled: bool = True) -> list[Matc
 
 
 _PARSED: dict[tuple[int, bool], tuple[Program, list]] = {}
+# Parsed clingo ASTs must be freed while clingo is still loaded: at interpreter shutdown
+# their finalizers would otherwise run after the library is gone and print noise.
+atexit.register(_PARSED.clear)
 
 
 def _parsed(program: Program, unrolled: bool) -> list:
