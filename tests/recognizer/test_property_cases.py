@@ -264,3 +264,33 @@ def test_online_keeps_evidence_older_than_ten_minutes(n, dt_s):
     assert [o.tick for o in offline] == [n - 10]
     online = [o for _, o in run_online(chronicles, case)]
     assert [o.tick for o in online] == [n - 10]
+
+
+FAR3 = "chronicle Far3\n  points p0 < p1 < t\n  [p0, p1] hi(A), lo(C)\n  [p1, t] rise(B)\nend\n"
+
+
+def far3_case(n: int, dt_s: float, period: int) -> Case:
+    """A is H for half of every ``period`` ticks over the first four periods (8 runs); C is L
+    only during A's first H run; B rises at n - 10. Only A's *first* run can hold p0 and p1,
+    however many runs A had since: Far3 recognized at n - 10 with p1 < period / 2."""
+    i = np.arange(n)
+    a = np.where((i % period < period // 2) & (i < 4 * period), 0.9, 0.0)
+    c = np.where(i < period // 2, 0.0, 0.9)
+    b = np.where(i < n - 10, 0.0, 0.9)
+    ch = chron(["p0", "p1", "t"], [(0, 1, (("hi", "A"), ("lo", "C"))), (1, 2, (("rise", "B"),))])
+    return Case({"A": a, "B": b, "C": c}, {"A": P1, "B": P1, "C": P1}, (ch,), dt_s)
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+@pytest.mark.parametrize(
+    ("n", "dt_s", "period"), [(100, 10.0, 10), (40 * 60 * 12, 1 / 40, 40 * 10)]
+)
+def test_online_keeps_old_evidence_behind_later_runs(n, dt_s, period):
+    case = far3_case(n, dt_s, period)
+    if n <= 100:
+        expect = ref.recognize(case.data, case.params, case.chrons[0])
+        assert [(o.tick, o.fact_tick) for o in expect] == [(n - 10, n - 10)]
+    chronicles = load_text(FAR3)
+    assert [o.tick for o in rec.recognize(frame_of(case), chronicles)] == [n - 10]
+    online = [o for _, o in run_online(chronicles, case)]
+    assert [o.tick for o in online] == [n - 10]
