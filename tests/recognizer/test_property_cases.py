@@ -294,3 +294,32 @@ def test_online_keeps_old_evidence_behind_later_runs(n, dt_s, period):
     assert [o.tick for o in rec.recognize(frame_of(case), chronicles)] == [n - 10]
     online = [o for _, o in run_online(chronicles, case)]
     assert [o.tick for o in online] == [n - 10]
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_online_keeps_an_old_fact_interval_behind_a_later_one():
+    """holds At(?d) at p0, At(da) held over 0-4 and again over 10-14; only 0-4 meets A's H
+    run: recognized at 90 (dt = 10 s, so 86 ticks are 14 minutes) — online as offline."""
+    from .strategies import run_online_with_facts
+
+    case = far_case(100, 10.0)
+    c = ref.Chron(
+        "FarFact",
+        ("p0", "p1", "t"),
+        case.chrons[0].gestalts,
+        (),
+        None,
+        "Seen",
+        (("At", ("?d",), 0),),
+        ("?d",),
+    )
+    case = Case(case.data, case.params, (c,), case.dt_s)
+    facts = [("At", ("da",), 0, 4), ("At", ("da",), 10, 14)]
+    expect = ref.recognize_with_facts(case.data, case.params, c, facts)
+    assert [(args, o.tick) for args, o in expect] == [(("da",), 90)]
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    intervals = [rec.FactInterval(*f) for f in facts]
+    offline = rec.recognize(frame_of(case), chronicles, facts=intervals)
+    assert [(o.fact_args, o.tick) for o in offline] == [(("da",), 90)]
+    online = [o for _, o in run_online_with_facts(chronicles, case, facts)]
+    assert [(o.fact_args, o.tick) for o in online] == [(("da",), 90)]
