@@ -114,8 +114,14 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
     for col_index, (col, dtype) in enumerate(frame.schema.items(), start=1):
         if not dtype.is_numeric():
             column = frame.get_column(col)
-            bad = column.is_not_null() & column.cast(pl.Float64, strict=False).is_null()
+            as_float = column.cast(pl.Float64, strict=False)
+            bad = column.is_not_null() & as_float.is_null()
             rows = np.flatnonzero(bad.to_numpy())
+            if dtype == pl.String and not rows.size:
+                # CSV text that is all numbers ("nan" and "inf" included): take the numbers,
+                # so that a non-finite value is reported at its own row below.
+                frame = frame.with_columns(as_float.alias(col))
+                continue
             row = int(rows[0]) + 1 if rows.size else 1
             shown = f" ({column[row - 1]!r})" if rows.size else ""
             raise InputError(

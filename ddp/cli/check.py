@@ -33,12 +33,20 @@ def check_influence(path: Path) -> str:
     return check_file(path)
 
 
+def check_pddl(path: Path) -> str:
+    """A PDDL domain, or a problem checked against the domain.pddl next to it or above."""
+    from ddp.planning import check_pddl
+
+    return check_pddl(path).removeprefix("ok (").removesuffix(")")
+
+
 # suffix -> checker(path) returning a one-line summary or raising InputError. Other file
 # kinds (arenas, PDDL, influence matrices) register here.
 CHECKERS: dict[str, Callable[[Path], str]] = {
     ".chr": check_chronicles,
     ".toml": check_arena,
     ".txt": check_influence,
+    ".pddl": check_pddl,
 }
 
 

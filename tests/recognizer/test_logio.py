@@ -53,6 +53,7 @@ BAD = {
     "uneven": ("time,A\n0,1\n0.1,1\n0.2,1\n0.35,1\n", 4, "not uniform"),
     "nan": ("time,A\n0,1\n0.1,NaN\n0.2,1\n", 2, "non-finite"),
     "inf": ("time,A\n0,1\n0.1,1\n0.2,inf\n", 3, "non-finite"),
+    "nan_lowercase_only": ("time,A\n0,0.5\n0.1,nan\n", 2, "non-finite"),
     "text": ("time,A\n0,1\n0.1,high\n", 2, "not numeric"),
     "empty": ("time,A\n", 1, "empty log"),
 }
