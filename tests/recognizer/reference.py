@@ -477,6 +477,8 @@ def recognize_with_facts(
             ground = tuple(env.get(a, a) for a in args)
             m = holds_mask(facts, pred, ground, n_ticks)
             allowed[k] = allowed.get(k, np.ones(n_ticks, dtype=bool)) & m
+        if any(not m.any() for m in allowed.values()):
+            continue  # some holds statement never holds under this binding
         fact_args = tuple(env.get(a, a) for a in chron.fact_args)
         for o in occurrences_from(solve(data, params, chron, allowed=allowed, tables=tables)):
             out.append((fact_args, o))

@@ -297,3 +297,82 @@ def test_compiled_program_with_qa_facts_recognizes_in_plain_clingo(capsys, tmp_p
     assert occ[0].arguments[-1].number == EXPECTED[0]["tick"]
     witness = {s.arguments[3].number: s.arguments[4].number for s in shown if s.name == "witness"}
     assert witness[POINTS.index("t4")] == EXPECTED[0]["fact"]["tick"]
+
+
+PARAMETERIZED = """\
+signal default hi=0.8 lo=0.2 min=0.3s tol=0.05
+
+chronicle InRoomOf
+  points t0 < t1 < t2 < t3 < t4 < t
+  [t4, t]  fall(GoThruDoor)
+  [t3, t4] rise(GoThruDoor), fall(TurnToDoor), hi(CloseToDoor)
+  [t2, t3] hi(TurnToDoor), lo(InCorridor)
+  [t1, t2] rise(TurnToDoor), rise(CloseToDoor), fall(InCorridor)
+  [t0, t1] hi(InCorridor)
+  [t0, t]  lo(TimeOut)
+  holds At(?d) at t4
+  holds DoorOf(?d, ?r)
+  fact InRoom(?r) at t4
+end
+"""
+# At(doora) over 20.0-25.0 covers t4's range (22.5-24.6); At(doorb) over 5.0-24.0 covers
+# t4 up to 24.0 only; DoorOf holds throughout.
+FACTS = [
+    ("At", ("doora",), 200, 250),
+    ("At", ("doorb",), 50, 240),
+    ("DoorOf", ("doora", "rooma"), 0, None),
+    ("DoorOf", ("doorb", "roomb"), 0, None),
+]
+
+
+@needs_recognizer
+def test_parameterized_inroom_with_belief_base_facts(tmp_path, data, params):
+    """The paper's At(Door_A)[t4] extension: one occurrence per binding, each dated by the
+    latest t4 its own facts allow (rooma: 246; roomb: 240)."""
+    from ddp.logio import read_log
+
+    chron = ref.Chron(
+        "InRoomOf",
+        POINTS,
+        INROOM.gestalts,
+        (),
+        4,
+        "InRoom",
+        (("At", ("?d",), 4), ("DoorOf", ("?d", "?r"), None)),
+        ("?r",),
+    )
+    expect = ref.recognize_with_facts(data, params, chron, FACTS)
+    assert [(a, o.tick, o.fact_tick) for a, o in expect] == [
+        (("rooma",), 276, 246),
+        (("roomb",), 276, 240),
+    ]
+    path = tmp_path / "inroomof.chr"
+    path.write_text(PARAMETERIZED)
+    chronicles = rec.load_chronicles([path])
+    intervals = [rec.FactInterval(*f) for f in FACTS]
+    log = read_log(DATA / "activations.csv")
+    got = sorted(rec.recognize(log, chronicles, facts=intervals), key=lambda o: o.fact_args)
+    assert [(o.fact_atom(), o.tick, o.fact_tick) for o in got] == [
+        ("InRoom(rooma)", 276, 246),
+        ("InRoom(roomb)", 276, 240),
+    ]
+    for o in got:
+        assignment = [o.points[p] for p in POINTS]
+        assert (
+            ref.witness_problems_with_facts(data, params, chron, assignment, FACTS, o.fact_args)
+            == []
+        )
+
+
+@needs_recognizer
+def test_parameterized_inroom_online(tmp_path, data, params):
+    from .strategies import Case, run_online_with_facts
+
+    path = tmp_path / "inroomof.chr"
+    path.write_text(PARAMETERIZED)
+    chronicles = rec.load_chronicles([path])
+    case = Case(data, params, (), DT_S)
+    found = [o for _, o in run_online_with_facts(chronicles, case, FACTS)]
+    got = sorted((o.fact_atom(), o.tick, o.fact_tick) for o in found)
+    assert got == [("InRoom(rooma)", 276, 246), ("InRoom(roomb)", 276, 240)]
+    assert all(276 <= o.reported_tick <= 279 for o in found)
