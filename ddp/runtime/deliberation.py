@@ -342,7 +342,8 @@ class Deliberation:
 
     def on_occurrence(self, occurrence: Any, state: Any) -> None:
         """A recognized chronicle: a hypothesis for the belief base."""
-        source = Source.from_occurrence(occurrence)
+        chronicles = getattr(self.recognition, "chronicles", None)
+        source = Source.from_occurrence(occurrence, chronicles=chronicles)
         try:
             atom = Atom.parse(occurrence.fact_atom())
         except ValueError:
