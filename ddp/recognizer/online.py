@@ -60,7 +60,8 @@ class _Part:
     channels: frozenset[int]  # indices of the recognizer's channels it uses
     channel_names: dict[int, str]  # channel index -> name in its program
     last_channels: frozenset[int]  # channels of the recognition point's conditions
-    last_conditions: tuple[tuple[int, str], ...]  # (channel, kind) of those conditions
+    conditions: tuple[tuple[tuple[int, str], ...], ...]  # per point: (channel, kind) it needs
+    back: tuple[float, ...]  # per point i: the largest p_n - p_i the bounds allow (or inf)
     separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
     delay: int
     uses_facts: bool
@@ -73,9 +74,7 @@ class _Part:
         by_signal = {ch.signal: index[(ch.signal, ch.params)] for ch in program.channels}
         unary, _ = reduce_gestalts(c)
         last = frozenset(by_signal[s] for s, _ in unary[-1])
-        conditions = tuple(
-            (by_signal[s], kind) for s, kind in unary[-1] if kind in ("h", "l", "rh", "fl")
-        )
+        conditions = tuple(tuple((by_signal[s], kind) for s, kind in u) for u in unary)
         separator = None
         for g in c.gestalts:
             if g.start == c.points[-2] and g.end == c.points[-1]:
@@ -89,10 +88,26 @@ class _Part:
             names,
             last,
             conditions,
+            tuple(float(b) for b in _back_bounds(cc)),
             separator,
             cc.max_min_duration,
             bool(c.holds),
         )
+
+
+def _back_bounds(cc) -> np.ndarray:
+    """Per point ``i`` the largest ``p_n - p_i`` the bounds and the strict order allow
+    (shortest paths in the chronicle's distance graph; ``inf`` when unbounded)."""
+    n = len(cc.points)
+    dist = np.full((n, n), np.inf)
+    np.fill_diagonal(dist, 0.0)
+    for i in range(n - 1):
+        dist[i + 1, i] = -1.0  # p_i - p_{i+1} <= -1
+    for i, j, d in cc.bounds:
+        dist[i, j] = min(dist[i, j], d)  # p_j - p_i <= d
+    for k in range(n):
+        dist = np.minimum(dist, dist[:, k : k + 1] + dist[k : k + 1, :])
+    return dist[:, n - 1].copy()
 
 
 def horizon_ticks(program: Program, default_ticks: int) -> int:
@@ -106,15 +121,7 @@ def horizon_ticks(program: Program, default_ticks: int) -> int:
     worst = 0
     for cc in program.chronicles:
         n = len(cc.points)
-        dist = np.full((n, n), np.inf)
-        np.fill_diagonal(dist, 0.0)
-        for i in range(n - 1):
-            dist[i + 1, i] = -1.0  # p_i - p_{i+1} <= -1
-        for i, j, d in cc.bounds:
-            dist[i, j] = min(dist[i, j], d)  # p_j - p_i <= d
-        for k in range(n):
-            dist = np.minimum(dist, dist[:, k : k + 1] + dist[k : k + 1, :])
-        back = dist[:, n - 1].copy()  # the latest p_n - p_i allowed
+        back = _back_bounds(cc)  # the latest p_n - p_i allowed
         unary, pair = reduce_gestalts(cc.chronicle)
         held = {cc.chronicle.points.index(h.point) for h in cc.chronicle.holds}
         for i in range(n - 2, -1, -1):
@@ -124,6 +131,22 @@ def horizon_ticks(program: Program, default_ticks: int) -> int:
         span = back.max()
         worst = max(worst, int(span) if np.isfinite(span) else default_ticks)
     return worst
+
+
+def _meet(a: list[tuple[int, int]], b: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The intersection of two lists of disjoint intervals, both latest first."""
+    out = []
+    i = j = 0
+    while i < len(a) and j < len(b):
+        (sa, ea), (sb, eb) = a[i], b[j]
+        lo, hi = max(sa, sb), min(ea, eb)
+        if lo <= hi:
+            out.append((lo, hi))
+        if sa >= sb:
+            i += 1
+        else:
+            j += 1
+    return out
 
 
 class OnlineRecognizer:
@@ -267,7 +290,7 @@ class OnlineRecognizer:
             part
             for part in self._parts
             if self._separator_start(part, self.tick) is not None
-            and self._last_point_possible(part, self.tick, self.tick - part.delay + 1)
+            and self._possible(part, self.tick, self.tick - part.delay + 1)
         ]
         out = self._recognize(due, self.tick, final=True)
         self._pending.clear()
@@ -377,7 +400,7 @@ class OnlineRecognizer:
                 if not hits:
                     continue
                 since = max(min(hits), t - part.delay + 1)
-            if self._last_point_possible(part, t, since):
+            if self._possible(part, t, since):
                 due.append(part)
             else:
                 self._drop_pending(part.name, since)
@@ -403,34 +426,56 @@ class OnlineRecognizer:
             latest = e.t2 if latest is None else max(latest, e.t2)
         return latest
 
-    def _last_point_possible(self, part: _Part, t: int, since: int) -> bool:
-        """Can the recognition point lie at ``since`` or later (its own conditions only)?"""
+    def _possible(self, part: _Part, t: int, since: int) -> bool:
+        """Can the recognition point lie at ``since`` or later, as far as each point's own
+        conditions, the strict order and the bounds say?
+
+        A relaxation of the chronicle (the runs and edges consecutive points share are
+        ignored), so when it fails no assignment exists and clingo need not be asked. Sweeps
+        back from the recognition point, each point at its latest admissible tick before
+        the next one's: any assignment lies at or before those ticks.
+        """
         end = t + self._lookahead
-        spans = [(since, end)]
-        for c, kind in part.last_conditions:
-            mine = []
-            if kind in ("h", "l"):
-                level = H if kind == "h" else L
-                for r in reversed(self._runs[c]):
-                    r_end = end if r.end is None else r.end
-                    if r_end < since:
-                        break
-                    if r.level == level:
-                        mine.append((r.start, r_end))
-            else:
-                edge_kind = "rise" if kind == "rh" else "fall"
-                for e in reversed(self._edges[c]):
-                    e_end = end if e.target.end is None else e.target.end
-                    if e_end < since:
-                        break
-                    if e.kind == edge_kind:
-                        mine.append((e.t2, e_end))
-            spans = [
-                (max(a, b), min(x, y)) for a, x in spans for b, y in mine if max(a, b) <= min(x, y)
-            ]
-            if not spans:
-                return False
+        upper = end
+        n = len(part.conditions)
+        for k in range(n - 1, -1, -1):
+            lo = since if k == n - 1 else max(since - part.back[k], 0)
+            spans = [(lo, upper)]
+            for c, kind in part.conditions[k]:
+                spans = _meet(spans, self._intervals(c, kind, lo, end))
+                if not spans:
+                    return False
+            upper = spans[0][1] - 1
         return True
+
+    def _intervals(self, c: int, kind: str, lo: int, end: int) -> list[tuple[int, int]]:
+        """The ticks where a point with condition ``kind`` on channel ``c`` may lie, as
+        disjoint intervals latest first, those ending before ``lo`` left out."""
+        out = []
+        if kind in ("h", "l"):
+            level = H if kind == "h" else L
+            for r in reversed(self._runs[c]):
+                r_end = end if r.end is None else r.end
+                if r_end < lo:
+                    break
+                if r.level == level:
+                    out.append((r.start, r_end))
+            return out
+        edge_kind = "rise" if kind[0] == "r" else "fall"
+        leaves = kind in ("rl", "fh")
+        for e in reversed(self._edges[c]):
+            e_end = end if e.target.end is None else e.target.end
+            if e_end < lo:
+                break
+            if e.kind != edge_kind:
+                continue
+            if kind[1] == "s":
+                out.append((e.src.start, e_end))
+            elif leaves:
+                out.append((e.src.start, e.src.end))
+            else:
+                out.append((e.t2, e_end))
+        return out
 
     def _drop_pending(self, name: str, since: int) -> None:
         for key in [k for k in self._pending if k[0] == name and k[1] >= since]:
