@@ -32,6 +32,7 @@ from ddp.recognizer.qualitative import H, L, M
 
 DEFAULT_HORIZON_S = 600.0
 _NEVER = np.iinfo(np.int64).max
+BLOCK = 256  # ticks whose rows are kept before the running max is brought up to date
 KEEP_LATEST = 4  # runs and edges per channel kept whatever their age
 
 
@@ -194,8 +195,18 @@ class OnlineRecognizer:
         self._k = k
         self._thr = np.concatenate((self._hi, -self._lo))
         self._tol2 = np.concatenate((self._tol, self._tol))
-        self._bufs = (np.zeros(2 * k), np.zeros(2 * k))  # this tick's and the previous one
-        self._prev = self._bufs[1]
+        self._cols2 = np.concatenate((self._cols, self._cols))
+        self._sign = np.concatenate((np.ones(k), -np.ones(k)))
+        # This tick's (x, -x) is written into a block of rows; the running max that decides
+        # monotonicity is brought up to date a block at a time (and at every level change,
+        # the only moment it is read), so a quiet tick costs a few small numpy calls.
+        self._block = np.zeros((BLOCK, 2 * k))
+        self._block_rows = list(self._block)
+        self._i = 0  # next row of the block
+        self._n0 = 0  # first row not yet folded into the running max
+        self._prev = np.zeros(2 * k)  # the last row folded in: the previous tick at a change
+        self._level_flags = np.zeros(2 * k, dtype=bool)  # this tick's, written in place
+        self._flag_bytes = b""
         self._flags = np.zeros(2 * k, dtype=bool)  # the current raw run's level flags
         self._raw = np.zeros(k, dtype=np.int8)
         self._raw_start = np.zeros(k, dtype=np.int64)
@@ -245,29 +256,33 @@ class OnlineRecognizer:
     def push(self, values: Sequence[float] | np.ndarray) -> list[Occurrence]:
         """One tick's row (aligned with ``signals``); the occurrences now certain."""
         t = self.tick = self.tick + 1
-        k = self._k
-        buf = self._bufs[t & 1]
         row = np.asarray(values, dtype=np.float64)
         if row.shape != (self._n_signals,):
             self.tick -= 1
             raise ValueError(
                 f"push expects {self._n_signals} values (one per signal), got shape {row.shape}"
             )
-        row.take(self._cols, out=buf[:k])
-        np.negative(buf[:k], out=buf[k:])
-        flags = buf >= self._thr
-        diff = flags != self._flags
-        changed = None
-        if t == 0 or np.count_nonzero(diff):
+        i = self._i
+        buf = self._block_rows[i]
+        np.take(row, self._cols2, out=buf)
+        np.multiply(buf, self._sign, out=buf)
+        flags = self._level_flags
+        np.greater_equal(buf, self._thr, out=flags)
+        if flags.tobytes() != self._flag_bytes:  # some raw level changed (always at tick 0)
+            k = self._k
+            self._fold(i)  # the running max up to t - 1
+            diff = flags != self._flags
             changed = np.arange(k) if t == 0 else np.flatnonzero(diff[:k] | diff[k:])
             self._changes(changed, flags, t)
-        # running max of x and -x since the last valid run ended: the edges' monotonicity
-        self._ok &= buf >= self._floor
-        np.maximum(self._floor, buf - self._tol2, out=self._floor)
-        if changed is not None:
+            self._fold(i + 1)
             self._snap[changed] = self._ok[changed]
             self._snap[changed + k] = self._ok[changed + k]
-        self._prev = buf
+            self._flag_bytes = flags.tobytes()
+        if i + 1 == BLOCK:
+            self._fold(BLOCK)
+            self._i = self._n0 = 0
+        else:
+            self._i = i + 1
         if t >= self._next_valid:
             now_valid = self._valid_at == t
             if np.count_nonzero(now_valid):
@@ -298,6 +313,21 @@ class OnlineRecognizer:
         return out
 
     # --------------------------------------------------------------- qualitative state
+    def _fold(self, upto: int) -> None:
+        """Fold block rows up to ``upto`` (exclusive) into the running max and the
+        monotonicity flags: as if each tick had done ``ok &= x >= floor`` and
+        ``floor = max(floor, x - tol)`` in turn."""
+        n0 = self._n0
+        if upto <= n0:
+            return
+        rows = self._block[n0:upto]
+        top = np.maximum.accumulate(rows - self._tol2, axis=0)
+        floor = self._floor
+        self._ok &= (rows[0] >= floor) & (rows[1:] >= np.maximum(top[:-1], floor)).all(axis=0)
+        np.maximum(floor, top[-1], out=floor)
+        self._prev[:] = rows[-1]
+        self._n0 = upto
+
     def _changes(self, chans: np.ndarray, flags: np.ndarray, t: int) -> None:
         k = self._k
         for c in chans.tolist():
