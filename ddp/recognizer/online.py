@@ -63,6 +63,7 @@ class _Part:
     last_channels: frozenset[int]  # channels of the recognition point's conditions
     conditions: tuple[tuple[tuple[int, str], ...], ...]  # per point: (channel, kind) it needs
     back: tuple[float, ...]  # per point i: the largest p_n - p_i the bounds allow (or inf)
+    shared: tuple[tuple[tuple[int, str], ...], ...]  # per pair (k, k+1): (channel, key) shared
     separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
     delay: int
     uses_facts: bool
@@ -73,7 +74,7 @@ class _Part:
         program = compile_chronicles(ChronicleSet((c,)), dt_s)
         names = {index[(ch.signal, ch.params)]: ch.name for ch in program.channels}
         by_signal = {ch.signal: index[(ch.signal, ch.params)] for ch in program.channels}
-        unary, _ = reduce_gestalts(c)
+        unary, pair = reduce_gestalts(c)
         last = frozenset(by_signal[s] for s, _ in unary[-1])
         conditions = tuple(tuple((by_signal[s], kind) for s, kind in u) for u in unary)
         separator = None
@@ -90,6 +91,7 @@ class _Part:
             last,
             conditions,
             tuple(float(b) for b in _back_bounds(cc)),
+            tuple(tuple((by_signal[s], key) for s, key in p) for p in pair),
             separator,
             cc.max_min_duration,
             bool(c.holds),
@@ -147,6 +149,26 @@ def _meet(a: list[tuple[int, int]], b: list[tuple[int, int]]) -> list[tuple[int,
             i += 1
         else:
             j += 1
+    return out
+
+
+def _before(
+    a: list[tuple[int, int]], b: list[tuple[int, int]], cells: list[tuple[int, int]]
+) -> list[tuple[int, int]]:
+    """The ticks of ``a`` before some tick of ``b`` in the same cell (all three lists of
+    disjoint intervals, latest first)."""
+    out: list[tuple[int, int]] = []
+    j = 0
+    for cs, ce in cells:
+        while j < len(b) and b[j][0] > ce:
+            j += 1
+        if j == len(b):
+            break
+        if b[j][1] < cs:
+            continue  # no tick of b in this cell
+        last = min(b[j][1], ce) - 1
+        if cs <= last:
+            out += _meet(a, [(cs, last)])
     return out
 
 
@@ -458,24 +480,31 @@ class OnlineRecognizer:
 
     def _possible(self, part: _Part, t: int, since: int) -> bool:
         """Can the recognition point lie at ``since`` or later, as far as each point's own
-        conditions, the strict order and the bounds say?
+        conditions, the runs and edges consecutive points share, the strict order and each
+        point's bound to the recognition point say?
 
-        A relaxation of the chronicle (the runs and edges consecutive points share are
-        ignored), so when it fails no assignment exists and clingo need not be asked. Sweeps
-        back from the recognition point, each point at its latest admissible tick before
-        the next one's: any assignment lies at or before those ticks.
+        A relaxation of the chronicle (bounds between other points are left out), so when
+        it fails no assignment exists and clingo need not be asked. Sweeps back from the
+        recognition point: the ticks point ``k`` may take are those of its conditions
+        before some tick point ``k + 1`` may take in the same shared runs and edges.
         """
         end = t + self._lookahead
-        upper = end
-        n = len(part.conditions)
-        for k in range(n - 1, -1, -1):
-            lo = since if k == n - 1 else max(since - part.back[k], 0)
-            spans = [(lo, upper)]
+        later = None
+        for k in range(len(part.conditions) - 1, -1, -1):
+            lo = since if later is None else max(since - part.back[k], 0)
+            spans = [(lo, end)]
             for c, kind in part.conditions[k]:
                 spans = _meet(spans, self._intervals(c, kind, lo, end))
                 if not spans:
                     return False
-            upper = spans[0][1] - 1
+            if later is not None:
+                cells = [(lo, end)]
+                for c, key in part.shared[k]:
+                    cells = _meet(cells, self._intervals(c, key, lo, end))
+                spans = _before(spans, later, cells)
+                if not spans:
+                    return False
+            later = spans
         return True
 
     def _intervals(self, c: int, kind: str, lo: int, end: int) -> list[tuple[int, int]]:
