@@ -7,8 +7,9 @@ long enough to be valid (which may complete an edge), or a belief-base fact is a
 or retracted. Each call grounds the program on the retained intervals, with the open runs
 assumed to go on for a look-ahead; an occurrence at tick ``t`` becomes certain at
 ``t + D - 1`` (``D``: the chronicle's largest minimum duration) unless another event
-comes first, in which case it is recomputed. Intervals that ended longer ago than the
-chronicles' horizon (their ``within`` bounds, see ``docs/asp-encoding.md``) are forgotten.
+comes first, in which case it is recomputed. Runs, edges and fact intervals that no
+assignment with a recognition point still to decide can use are forgotten
+(:mod:`ddp.recognizer.retention`, ``docs/asp-encoding.md``).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ddp.recognizer.compiler import KEY_OF, Program, compile_chronicles, reduce_gestalts
+from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
 from ddp.recognizer.language import ChronicleSet
 from ddp.recognizer.matching import (
     ChannelFacts,
@@ -29,11 +30,11 @@ from ddp.recognizer.matching import (
 )
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, M
+from ddp.recognizer.retention import INF, Structure, Track, thresholds
 
-DEFAULT_HORIZON_S = 600.0
 _NEVER = np.iinfo(np.int64).max
+FORGET_EVERY = 100  # ticks between retention passes (keeping more a little longer is exact)
 BLOCK = 256  # ticks whose rows are kept before the running max is brought up to date
-KEEP_LATEST = 4  # runs and edges per channel kept whatever their age
 
 
 @dataclass
@@ -113,29 +114,6 @@ def _back_bounds(cc) -> np.ndarray:
     return dist[:, n - 1].copy()
 
 
-def horizon_ticks(program: Program, default_ticks: int) -> int:
-    """How far back an occurrence's points can lie from its recognition point.
-
-    The longest ``p_n - p_i`` the bounds and the strict order allow (shortest paths in the
-    chronicle's distance graph); a point without such a bound whose every run or edge is
-    shared with the next point needs nothing more (runs are kept whole while recent).
-    A chronicle with a point bounded neither way gets ``default_ticks``.
-    """
-    worst = 0
-    for cc in program.chronicles:
-        n = len(cc.points)
-        back = _back_bounds(cc)  # the latest p_n - p_i allowed
-        unary, pair = reduce_gestalts(cc.chronicle)
-        held = {cc.chronicle.points.index(h.point) for h in cc.chronicle.holds}
-        for i in range(n - 2, -1, -1):
-            own = {(sig, KEY_OF[kind]) for sig, kind in unary[i]}
-            if not np.isfinite(back[i]) and i not in held and own <= set(pair[i]):
-                back[i] = back[i + 1]  # p_i lies only in runs/edges it shares with p_i+1
-        span = back.max()
-        worst = max(worst, int(span) if np.isfinite(span) else default_ticks)
-    return worst
-
-
 def _meet(a: list[tuple[int, int]], b: list[tuple[int, int]]) -> list[tuple[int, int]]:
     """The intersection of two lists of disjoint intervals, both latest first."""
     out = []
@@ -180,7 +158,7 @@ class OnlineRecognizer:
         chronicles: ChronicleSet,
         signals: Sequence[str],
         dt_s: float,
-        horizon_s: float = DEFAULT_HORIZON_S,
+        horizon_s: float | None = None,
     ) -> None:
         signals = list(signals)
         check_signals(chronicles, signals)
@@ -205,11 +183,14 @@ class OnlineRecognizer:
             (sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0
         )
         self._lookahead = bound_sum + 2 * n_points + max(self._delay.values(), default=1) + 4
-        self._keep = (
-            horizon_ticks(self.program, round(horizon_s / dt_s))
-            + max(self._delay.values(), default=1)
-            + 2
-        )
+        # What to forget (retention.py): exact by default; ``horizon_s`` is an opt-in cap
+        # that also forgets whatever ended longer ago (may miss occurrences).
+        self._structures = [
+            Structure.of(cc, {s: index[(s, ch.params)] for s, ch in cc.channels.items()})
+            for cc in self.program.chronicles
+        ]
+        self._cap = None if horizon_s is None else round(horizon_s / dt_s)
+        self._next_forget = 0
         k = len(chans)
         self.tick = -1
         # Per channel c, slot c holds x and slot k + c holds -x: one comparison gives both
@@ -387,22 +368,40 @@ class OnlineRecognizer:
 
     # ------------------------------------------------------------------- recognition
     def _forget(self, t: int) -> None:
-        """Drop runs, edges and fact intervals that ended before the horizon, except the
-        latest few of each channel (``KEEP_LATEST``) and the latest interval of each fact:
-        a point no bound ties to the recognition point may still need them."""
-        old = t - self._keep
-        m = KEEP_LATEST
-        for c in range(len(self._runs)):
-            runs = self._runs[c]
-            if len(runs) > m and runs[0].end is not None and runs[0].end < old:
-                self._runs[c] = [r for r in runs[:-m] if r.end is None or r.end >= old] + runs[-m:]
+        """Drop the runs, edges and fact intervals no assignment whose recognition point is
+        still to decide can use (``retention.thresholds``; with ``horizon_s``, also those
+        that ended longer ago). At most every ``FORGET_EVERY`` ticks."""
+        if t < self._next_forget:
+            return
+        self._next_forget = t + FORGET_EVERY
+        tracks = {}
+        for c, runs in enumerate(self._runs):
+            future = t + 1 if self._open[c] is not None else int(self._raw_start[c])
+            ends = [INF if r.end is None else r.end for r in runs]
+            tracks[c] = Track([r.start for r in runs], ends, [r.level for r in runs], future)
+        keep = thresholds(self._structures, tracks, t)
+        cap = -INF if self._cap is None else t - self._cap
+        for c, runs in enumerate(self._runs):
+            limit = max(keep.channels.get(c, INF), cap)
+            k = 0
+            while k < len(runs) and runs[k].end is not None and runs[k].end < limit:
+                k += 1
+            del runs[:k]
             edges = self._edges[c]
-            if len(edges) > m and edges[0].target.end is not None and edges[0].target.end < old:
-                recent = [e for e in edges[:-m] if e.target.end is None or e.target.end >= old]
-                self._edges[c] = recent + edges[-m:]
-        for spans in self._facts.values():
-            spans[:-1] = [s for s in spans[:-1] if s[1] is None or s[1] >= old]
-        for key in [k for k, tick in self._reported.items() if tick < old]:
+            k = 0
+            while k < len(edges) and (end := edges[k].target.end) is not None and end < limit:
+                k += 1
+            del edges[:k]
+        for key, spans in list(self._facts.items()):
+            limit = max(keep.facts.get(key[0], INF), cap)
+            k = 0
+            while k < len(spans) and spans[k][1] is not None and spans[k][1] < limit:
+                k += 1
+            del spans[:k]
+            if not spans:
+                del self._facts[key]
+        decided = t - max(self._delay.values(), default=1)  # occurrences before are final
+        for key in [k for k, tick in self._reported.items() if tick < decided]:
             del self._reported[key]
 
     def _channel_facts(self, horizon: int, names: dict[int, str]) -> dict[str, ChannelFacts]:

@@ -1,0 +1,192 @@
+"""What online recognition may forget: the earliest tick each chronicle point can still take.
+
+Online recognition must report exactly the offline occurrences, so it may only forget a
+run, edge or fact interval that no assignment with a recognition point still to decide
+can use. Let ``F`` be the earliest recognition tick not yet decided. For each chronicle
+this module computes, for every point ``p_i``, a lower bound ``L_i`` on ``p_i`` over all
+assignments with ``p_n >= F - 1`` (the tick before ``F`` too: whether it is in ``R``
+decides whether ``F`` starts an occurrence). The bounds are propagated to a fixpoint:
+
+- ``L_n = F - 1``, and ``L_i >= L_(i-1) + 1`` (the strict order);
+- ``within p_j - p_i <= D``: ``L_i >= L_j - D``;
+- ``hi(b)`` / ``lo(b)`` over ``[p_i, p_j]``: ``p_i`` lies in the valid H (L) run holding
+  ``p_j``, which ends at ``L_j`` or later, so ``L_i`` is at least the start of the earliest
+  such run (a run still open ends at infinity; if there is none yet, the run is still to
+  come and starts at the channel's ``future`` tick or later);
+- ``rise(b)`` over ``[p_i, p_j]``: ``p_j`` lies in an H run ending at ``L_j`` or later and
+  ``p_i`` in the L run just before it (only M between), so ``L_i`` is at least the start of
+  the run just before the earliest such H run if that one is L, else the H run's own
+  start; with no such H run yet, the edge's L run is the channel's last run if that is L,
+  else one to come. ``fall(b)`` is the mirror image.
+
+Each bound is sound, so every iterate is; the iteration stops at the fixpoint (or after a
+few rounds for an infeasible chronicle, whose bounds do not matter). A run or edge of a
+channel is kept while it ends at or after the smallest ``L_i`` of the points whose items
+use the channel (over all chronicles); a fact interval of ``P`` while it ends at or after
+the smallest ``L_i`` of the points with ``holds P(...) at p_i``. A point that no item or
+bound links to a later point has no lower bound (``-inf``): the evidence of its items and
+facts is kept whole (exact; memory then grows with the log, see :func:`unlinked_points`).
+
+Pure functions of plain data (the chronicles' structure, runs as ``(start, end, level)``
+arrays); ``OnlineRecognizer`` calls :func:`thresholds` at qualitative events only.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_left
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+from ddp.recognizer.compiler import CompiledChronicle
+from ddp.recognizer.qualitative import H, L
+
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class Link:
+    """An activation ``kind`` (hi, lo, rise, fall) of channel ``channel`` over ``[i, j]``."""
+
+    kind: str
+    channel: int
+    i: int
+    j: int
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What retention needs of one chronicle: its points, items, bounds and facts."""
+
+    name: str
+    n_points: int
+    links: tuple[Link, ...]
+    bounds: tuple[tuple[int, int, int], ...]  # (i, j, D): p_j - p_i <= D ticks
+    holds: tuple[tuple[str, int], ...]  # (predicate, point index)
+    delay: int  # the largest minimum run length (ticks): occurrences are certain after it
+
+    @cached_property
+    def rules(self) -> tuple[tuple[bool, int, int, int, int], ...]:
+        """Per link: (is an edge, the level of the run holding ``p_j``, channel, i, j)."""
+        return tuple((*_BOUND[ln.kind], ln.channel, ln.i, ln.j) for ln in self.links)
+
+    @classmethod
+    def of(cls, cc: CompiledChronicle, channel_of: Mapping[str, int]) -> Structure:
+        """The structure of a compiled chronicle; ``channel_of`` maps a signal to a channel."""
+        c = cc.chronicle
+        order = {p: k for k, p in enumerate(c.points)}
+        links = tuple(
+            Link(it.kind, channel_of[it.signal], order[g.start], order[g.end])
+            for g in c.gestalts
+            for it in g.items
+        )
+        links = tuple(sorted(links, key=lambda ln: -ln.j))  # later points first: fewer rounds
+        holds = tuple((h.predicate, order[h.point]) for h in c.holds)
+        return cls(c.name, len(c.points), links, cc.bounds, holds, cc.max_min_duration)
+
+
+def unlinked_points(s: Structure) -> list[int]:
+    """Points before the last that no item and no ``within`` bound tie to a later point.
+
+    Nothing bounds how early such a point may lie, so online recognition keeps all the
+    evidence its items and facts use (exact, but memory grows with the log).
+    """
+    linked = {ln.i for ln in s.links} | {i for i, _, _ in s.bounds}
+    return [k for k in range(s.n_points - 1) if k not in linked]
+
+
+class Track:
+    """One channel's retained valid runs, in order: ``end`` is ``inf`` for an open run.
+
+    ``future``: the earliest tick a valid run not yet listed can start (the start of a raw
+    run that may still become valid, or the next tick).
+    """
+
+    __slots__ = ("start", "level", "future", "_ends", "_index")
+
+    def __init__(
+        self, start: Sequence[int], end: Sequence[float], level: Sequence[int], future: int
+    ) -> None:
+        self.start = start
+        self.level = level
+        self.future = future
+        self._ends: dict[int, list[float]] = {H: [], L: []}
+        self._index: dict[int, list[int]] = {H: [], L: []}
+        for k, lv in enumerate(level):
+            self._ends[lv].append(end[k])
+            self._index[lv].append(k)
+
+    def first_ending_at_or_after(self, level: int, tick: float) -> int | None:
+        """Index (among all runs) of the earliest ``level`` run ending at ``tick`` or later."""
+        ends = self._ends[level]
+        k = bisect_left(ends, tick)
+        return self._index[level][k] if k < len(ends) else None
+
+    def same_run_bound(self, level: int, tick: float) -> float:
+        """Lower bound of a point sharing a ``level`` run with a point at ``tick`` or later:
+        the start of the earliest such run (one to come if there is none)."""
+        k = self.first_ending_at_or_after(level, tick)
+        return self.future if k is None else self.start[k]
+
+    def edge_bound(self, to: int, tick: float) -> float:
+        """Lower bound of the first point of an edge to a ``to`` run whose second point
+        lies at ``tick`` or later: the start of the run the edge leaves."""
+        frm = L if to == H else H  # the level the edge leaves
+        k = self.first_ending_at_or_after(to, tick)
+        if k is not None:
+            return self.start[k - 1] if k > 0 and self.level[k - 1] == frm else self.start[k]
+        if self.level and self.level[-1] == frm:
+            return self.start[-1]
+        return self.future
+
+
+_BOUND = {"hi": (False, H), "lo": (False, L), "rise": (True, H), "fall": (True, L)}
+
+
+def lower_bounds(s: Structure, tracks: Mapping[int, Track], first: int) -> list[float]:
+    """Per point the earliest tick it can take in an assignment with ``p_n >= first``."""
+    n = s.n_points
+    low = [-INF] * n
+    low[-1] = float(first)
+    for _ in range(4 * (n + len(s.links) + len(s.bounds)) + 4):
+        changed = False
+        for edge, level, c, i, j in s.rules:
+            tr = tracks[c]
+            b = tr.edge_bound(level, low[j]) if edge else tr.same_run_bound(level, low[j])
+            if b > low[i]:
+                low[i], changed = b, True
+        for i, j, d in s.bounds:
+            if low[j] - d > low[i]:
+                low[i], changed = low[j] - d, True
+        for k in range(1, n):
+            if low[k - 1] + 1 > low[k]:
+                low[k], changed = low[k - 1] + 1, True
+        if not changed:
+            break
+    return low
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """Keep a channel's runs and edges, a predicate's fact intervals, ending at or after
+    these ticks (``-inf``: keep all; a channel or predicate not listed: none is needed)."""
+
+    channels: dict[int, float]
+    facts: dict[str, float]
+
+
+def thresholds(
+    structures: Iterable[Structure], tracks: Mapping[int, Track], now: int
+) -> Thresholds:
+    """Retention thresholds at tick ``now``: every occurrence before ``now - delay + 1`` is
+    decided (reported or ruled out), so ``F = now - delay + 1`` per chronicle."""
+    chans: dict[int, float] = {}
+    facts: dict[str, float] = {}
+    for s in structures:
+        low = lower_bounds(s, tracks, now - s.delay)
+        for ln in s.links:
+            chans[ln.channel] = min(chans.get(ln.channel, INF), low[ln.i])
+        for pred, k in s.holds:
+            facts[pred] = min(facts.get(pred, INF), low[k])
+    return Thresholds(chans, facts)
