@@ -38,13 +38,13 @@ class Case:
 
 
 @st.composite
-def history(draw: st.DrawFn, n_ticks: int) -> np.ndarray:
-    """One signal's values in [0, 1]: a sequence of shaped segments."""
+def history(draw: st.DrawFn, n_ticks: int, max_len: int = 12) -> np.ndarray:
+    """One signal's values in [0, 1]: a sequence of shaped segments of 1..max_len ticks."""
     out: list[float] = []
     current = draw(st.sampled_from(LEVELS))
     while len(out) < n_ticks:
         shape = draw(st.sampled_from(("plateau", "plateau", "ramp", "ramp", "noise", "spike")))
-        length = draw(st.integers(1, 12))
+        length = draw(st.integers(1, max_len))
         if shape == "plateau":
             current = draw(st.sampled_from(LEVELS))
             seg = [current] * length
@@ -113,11 +113,18 @@ def cases(
     max_ticks: int = 40,
     max_chronicles: int = 2,
     max_min: int = 3,
+    mixed_pace: bool = False,
 ) -> Case:
+    """A random case; with ``mixed_pace`` each signal is either slow (segments up to half the
+    log) or fast (segments of 1-3 ticks), so old evidence gets followed by many runs."""
     n_ticks = draw(st.integers(min_ticks, max_ticks))
     n_signals = draw(st.integers(1, 3))
     signals = [f"Sig{k}" for k in range(n_signals)]
-    data = {s: draw(history(n_ticks)) for s in signals}
+    if mixed_pace:
+        paces = [draw(st.sampled_from((3, max(3, n_ticks // 2)))) for _ in signals]
+    else:
+        paces = [12] * n_signals
+    data = {s: draw(history(n_ticks, pace)) for s, pace in zip(signals, paces, strict=True)}
     prm = {s: draw(params(max_min)) for s in signals}
     n_chrons = draw(st.integers(1, max_chronicles))
     chrons = tuple(draw(chronicle(signals, f"C{k}", n_ticks)) for k in range(n_chrons))

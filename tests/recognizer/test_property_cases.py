@@ -323,3 +323,19 @@ def test_online_keeps_an_old_fact_interval_behind_a_later_one():
     assert [(o.fact_args, o.tick) for o in offline] == [(("da",), 90)]
     online = [o for _, o in run_online_with_facts(chronicles, case, facts)]
     assert [(o.fact_args, o.tick) for o in online] == [(("da",), 90)]
+
+
+@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
+def test_online_forgetting_never_starts_a_second_occurrence():
+    """Found by the mixed-pace property: [p0, p1] hi(S) and a free recognition point; S's
+    H runs at 51-54, 58 and 117-119 (30 s ticks). R is every tick from 53 on — one
+    occurrence; forgetting the first runs must not make a new run of R start later."""
+    s = np.zeros(120)
+    s[[51, 52, 53, 54, 58, 117, 118, 119]] = 0.7
+    p = ref.Params(0.6, 0.1, 1, 1, 0.0)
+    c = chron(["p0", "p1", "t"], [(0, 1, (("hi", "S"),))])
+    case = Case({"S": s}, {"S": p}, (c,), 30.0)
+    assert [(o.tick, o.fact_tick) for o in ref.recognize(case.data, case.params, c)] == [(53, 53)]
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    assert [o.tick for o in rec.recognize(frame_of(case), chronicles)] == [53]
+    assert [o.tick for _, o in run_online(chronicles, case)] == [53]

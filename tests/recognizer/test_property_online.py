@@ -107,3 +107,11 @@ def test_online_with_coarse_ticks(case):
     whatever the online recognizer forgets must not change a result."""
     case = Case(case.data, case.params, case.chrons, 30.0)
     check_online(case, load_text(ref.render(case.chrons, case.params, case.dt_s)))
+
+
+@given(cases(min_ticks=40, max_ticks=120, max_chronicles=1, mixed_pace=True))
+def test_online_with_coarse_ticks_and_mixed_pace(case):
+    """Slow and fast signals at 30 s per tick: old evidence on a slow signal, many later runs
+    on a fast one — what the online recognizer keeps must still find every occurrence."""
+    case = Case(case.data, case.params, case.chrons, 30.0)
+    check_online(case, load_text(ref.render(case.chrons, case.params, case.dt_s)))
