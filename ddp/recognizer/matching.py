@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import atexit
+import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -173,14 +174,30 @@ atexit.register(_PARSED.clear)
 
 
 def _parsed(program: Program, unrolled: bool) -> list:
-    """The program's statements, parsed once per program (online calls reuse them)."""
+    """The program's statements, parsed once per program (online calls reuse them).
+
+    Comments are left out, and so are, in the compact form, the rules of interval
+    families no chronicle of the program uses: clingo's cost on a small window is per
+    statement.
+    """
     from clingo import ast
 
     key = (id(program), unrolled)
     hit = _PARSED.get(key)
     if hit is None or hit[0] is not program:
         statements: list = []
-        ast.parse_string(program.text(unrolled), statements.append)
+        generated = program.generated()
+
+        def keep(statement) -> None:
+            if statement.ast_type == ast.ASTType.Comment:
+                return
+            if not unrolled and statement.ast_type == ast.ASTType.Rule:
+                family = re.match(r"ivl\((\w+)\W", str(statement.head))
+                if family and not re.search(rf"ivl\({family[1]}\W", generated):
+                    return
+            statements.append(statement)
+
+        ast.parse_string(program.text(unrolled), keep)
         if len(_PARSED) > 64:
             _PARSED.clear()
         _PARSED[key] = hit = (program, statements)

@@ -267,7 +267,7 @@ class OnlineRecognizer:
             )
         i = self._i
         buf = self._block_rows[i]
-        np.take(row, self._cols2, out=buf)
+        row.take(self._cols2, out=buf)
         np.multiply(buf, self._sign, out=buf)
         flags = self._level_flags
         np.greater_equal(buf, self._thr, out=flags)
@@ -277,7 +277,10 @@ class OnlineRecognizer:
             diff = flags != self._flags
             changed = np.arange(k) if t == 0 else np.flatnonzero(diff[:k] | diff[k:])
             self._changes(changed, flags, t)
-            self._fold(i + 1)
+            self._ok &= buf >= self._floor  # tick t itself
+            np.maximum(self._floor, buf - self._tol2, out=self._floor)
+            self._prev[:] = buf
+            self._n0 = i + 1
             self._snap[changed] = self._ok[changed]
             self._snap[changed + k] = self._ok[changed + k]
             self._flag_bytes = flags.tobytes()
