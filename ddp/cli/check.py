@@ -12,11 +12,14 @@ from ddp.errors import InputError
 
 
 def check_chronicles(path: Path) -> str:
-    """A chronicle file: syntax, points, intervals, keys, durations, variables."""
+    """A chronicle file: syntax, points, intervals, keys, durations, variables; a note line
+    for each chronicle whose online recognition keeps all of some evidence."""
     from ddp.recognizer.language import load_chronicles
+    from ddp.recognizer.retention import unanchored_notes
 
     chronicles = load_chronicles([path])
-    return f"{len(chronicles)} chronicle{'s' if len(chronicles) != 1 else ''}: {', '.join(chronicles.names)}"
+    summary = f"{len(chronicles)} chronicle{'s' if len(chronicles) != 1 else ''}: {', '.join(chronicles.names)}"
+    return "\n".join([summary, *unanchored_notes(chronicles)])
 
 
 def check_arena(path: Path) -> str:
@@ -40,8 +43,8 @@ def check_pddl(path: Path) -> str:
     return check_pddl(path).removeprefix("ok (").removesuffix(")")
 
 
-# suffix -> checker(path) returning a one-line summary or raising InputError. Other file
-# kinds (arenas, PDDL, influence matrices) register here.
+# suffix -> checker(path) returning a one-line summary (then note lines, if any) or raising
+# InputError. Other file kinds (arenas, PDDL, influence matrices) register here.
 CHECKERS: dict[str, Callable[[Path], str]] = {
     ".chr": check_chronicles,
     ".toml": check_arena,
@@ -68,9 +71,12 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
             )
         if not path.exists():
             raise InputError(path, "no such file")
-        summary = checker(path)
+        summary, *notes = checker(path).split("\n")
         if as_json:
-            click.echo(json.dumps({"file": str(path), "ok": True, "summary": summary}))
+            record = {"file": str(path), "ok": True, "summary": summary}
+            click.echo(json.dumps(record | ({"notes": notes} if notes else {})))
         else:
             click.echo(f"{path}: ok ({summary})")
+            for note in notes:
+                click.echo(f"{path}: note: {note}")
     return 0

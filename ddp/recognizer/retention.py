@@ -24,8 +24,9 @@ few rounds for an infeasible chronicle, whose bounds do not matter). A run or ed
 channel is kept while it ends at or after the smallest ``L_i`` of the points whose items
 use the channel (over all chronicles); a fact interval of ``P`` while it ends at or after
 the smallest ``L_i`` of the points with ``holds P(...) at p_i``. A point that no item or
-bound links to a later point has no lower bound (``-inf``): the evidence of its items and
-facts is kept whole (exact; memory then grows with the log, see :func:`unlinked_points`).
+bound links to a later point, nor any point before it, has no lower bound (``-inf``): the
+evidence its items and facts use is kept whole (exact; memory then grows with the log, see
+:func:`unanchored_points`).
 
 Pure functions of plain data (the chronicles' structure, runs as ``(start, end, level)``
 arrays); ``OnlineRecognizer`` calls :func:`thresholds` at qualitative events only.
@@ -40,6 +41,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 from ddp.recognizer.compiler import CompiledChronicle
+from ddp.recognizer.language import Chronicle
 from ddp.recognizer.qualitative import H, L
 
 INF = math.inf
@@ -86,14 +88,38 @@ class Structure:
         return cls(c.name, len(c.points), links, cc.bounds, holds, cc.max_min_duration)
 
 
-def unlinked_points(s: Structure) -> list[int]:
-    """Points before the last that no item and no ``within`` bound tie to a later point.
+def unanchored_points(c: Chronicle) -> list[str]:
+    """The points whose lower bound does not move on with time: none of them is linked, by
+    a gestalt or a ``within`` bound, to a later point that has one (the recognition point
+    has one; a point after one that has one has one, by the strict order).
 
-    Nothing bounds how early such a point may lie, so online recognition keeps all the
-    evidence its items and facts use (exact, but memory grows with the log).
+    They form a prefix of the points, the last of which no gestalt or bound ties to any
+    later point. Online recognition keeps all the evidence they use (exact, but memory
+    grows with the log).
     """
-    linked = {ln.i for ln in s.links} | {i for i, _, _ in s.bounds}
-    return [k for k in range(s.n_points - 1) if k not in linked]
+    order = {p: k for k, p in enumerate(c.points)}
+    links = [(order[g.start], order[g.end]) for g in c.gestalts]
+    links += [(order[b.start], order[b.end]) for b in c.bounds]
+    # moves[i]: linked to a point j that moves, i.e. one with some k in (i, j] that does
+    # (links go forward, so one backward sweep settles it)
+    moves = [False] * (len(c.points) - 1) + [True]
+    for i in range(len(c.points) - 2, -1, -1):
+        moves[i] = any(any(moves[i + 1 : j + 1]) for k, j in links if k == i)
+    return list(c.points[: moves.index(True)])
+
+
+def unanchored_notes(chronicles: Iterable[Chronicle]) -> list[str]:
+    """One line per chronicle with unanchored points (:func:`unanchored_points`)."""
+    out = []
+    for c in chronicles:
+        *before, last = unanchored_points(c) or [None]
+        if last is not None:
+            also = f" (and that of {', '.join(before)})" if before else ""
+            out.append(
+                f"chronicle {c.name}: point {last} is not linked to a later point: "
+                f"online recognition keeps all its evidence{also}"
+            )
+    return out
 
 
 class Track:

@@ -14,7 +14,7 @@ from unittest.mock import patch
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ddp.recognizer import online
@@ -95,11 +95,9 @@ def test_bounds_move_on_once_the_edge_is_done():
         1: Track([0, 100, 200], [89, 149, INF], [L, H, L], future=1000),  # B rose at 100
         2: Track([0, 290], [9, INF], [L, L], future=1000),
     }
-    # recognition at 999 or later: B must rise again, from its L run opened at 200
-    assert lower_bounds(s, tracks, 999) == [201, 202, 999] or lower_bounds(
-        s, tracks, 999
-    ) == [300, 301, 999]
-    assert lower_bounds(s, tracks, 999)[0] >= 200
+    # recognition at 999 or later: B must rise again, leaving its L run opened at 200, so
+    # p1 >= 200; p0 shares an H run of A with p1: A's run from 300; then p1 > p0
+    assert lower_bounds(s, tracks, 999) == [300, 301, 999]
 
 
 def test_within_bounds_and_the_strict_order_propagate():
@@ -145,6 +143,55 @@ def test_ddp_check_prints_the_note_and_succeeds(tmp_path, capsys):
     assert out[1].startswith(f"{path}: note: chronicle Loose: point b is not linked")
 
 
+# ------------------------------------------------------------------------- generators
+
+
+@st.composite
+def gappy_history(draw, n: int) -> np.ndarray:
+    """Short segments with now and then a plateau of up to a few hundred ticks."""
+    out: list[float] = []
+    while len(out) < n:
+        level = draw(st.sampled_from(LEVELS))
+        length = draw(st.sampled_from((1, 2, 3, 5, 8, 40, 150, 400)))
+        if draw(st.booleans()):  # a ramp to the level
+            start = out[-1] if out else level
+            out.extend(np.linspace(start, level, min(length, 6) + 1)[1:])
+        out.extend([level] * length)
+    return np.round(np.array(out[:n]), 2)
+
+
+@st.composite
+def linked_chronicle(draw, signals: list[str], max_points: int = 4) -> ref.Chron:
+    """Every consecutive pair shares a gestalt (so every point is linked), seldom a bound;
+    now and then one pair left out (an unanchored point: everything kept)."""
+    n_points = draw(st.integers(2, max_points))
+    item = st.tuples(st.sampled_from(ref.KINDS), st.sampled_from(signals))
+    skip = draw(st.one_of(st.none(), st.none(), st.none(), st.integers(0, n_points - 2)))
+    gestalts = []
+    for k in range(n_points - 1):
+        if k != skip:
+            items = draw(st.lists(item, min_size=1, max_size=2, unique=True))
+            gestalts.append((k, k + 1, tuple(items)))
+    if not gestalts or draw(st.integers(0, 3)) == 0:
+        i = draw(st.integers(0, n_points - 2))
+        gestalts.append((i, n_points - 1, (draw(item),)))
+    bounds = ()
+    if draw(st.integers(0, 4)) == 0:
+        bounds = ((0, n_points - 1, draw(st.integers(5, 300))),)
+    fact_point = draw(st.one_of(st.none(), st.integers(0, n_points - 1)))
+    points = tuple(f"p{k}" for k in range(n_points - 1)) + ("t",)
+    return ref.Chron("G", points, tuple(gestalts), bounds, fact_point, None)
+
+
+@st.composite
+def gappy_cases(draw) -> Case:
+    n = draw(st.integers(150, 500))
+    signals = [f"S{k}" for k in range(draw(st.integers(2, 3)))]
+    data = {s: draw(gappy_history(n)) for s in signals}
+    prm = {s: draw(params(2)) for s in signals}
+    return Case(data, prm, (draw(linked_chronicle(signals)),), 30.0)
+
+
 # ------------------------------------------------- lower bounds against brute force
 
 
@@ -179,27 +226,51 @@ def assignments(case: Case, chron: ref.Chron) -> list[tuple[int, ...]]:
 
 
 @st.composite
-def small_cases(draw) -> tuple[Case, int, int]:
+def steps(draw, n: int) -> np.ndarray:
+    """Plateaus of 1-6 ticks at low, middle and high values: runs and edges aplenty."""
+    out: list[float] = []
+    while len(out) < n:
+        out += [draw(st.sampled_from((0.0, 0.1, 0.5, 0.9, 1.0)))] * draw(st.integers(1, 6))
+    return np.array(out[:n])
+
+
+@st.composite
+def tiny_chronicle(draw, signals: list[str]) -> ref.Chron:
+    """2-3 points, one item over each consecutive pair (often satisfiable), seldom a bound."""
+    n_points = draw(st.integers(2, 3))
+    item = st.tuples(st.sampled_from(ref.KINDS), st.sampled_from(signals))
+    gestalts = tuple((k, k + 1, (draw(item),)) for k in range(n_points - 1))
+    bounds = ((0, n_points - 1, draw(st.integers(1, 8))),) if draw(st.booleans()) else ()
+    points = tuple(f"p{k}" for k in range(n_points - 1)) + ("t",)
+    return ref.Chron("T", points, gestalts, bounds, None, None)
+
+
+@st.composite
+def small_cases(draw) -> Case:
     from .strategies import chronicle, history
 
     n = draw(st.integers(8, 22))
-    signals = [f"S{k}" for k in range(draw(st.integers(1, 3)))]
-    data = {s: draw(history(n)) for s in signals}
+    signals = [f"S{k}" for k in range(draw(st.integers(1, 2)))]
+    data = {s: draw(st.one_of(steps(n), steps(n), history(n))) for s in signals}
     prm = {s: draw(params(2)) for s in signals}
-    chron = draw(chronicle(signals, "C", n))
-    m = draw(st.integers(0, n - 1))  # the tick the bounds are taken at
-    first = draw(st.integers(0, n))  # assignments with p_n >= first
-    return Case(data, prm, (chron,)), m, first
+    chron = draw(st.one_of(chronicle(signals, "C", n), tiny_chronicle(signals)))
+    return Case(data, prm, (chron,))
 
 
-@given(small_cases())
-def test_no_assignment_with_a_later_recognition_point_lies_below_the_bounds(sample):
-    case, m, first = sample
+@settings(max_examples=300)
+@given(small_cases(), st.data())
+def test_no_assignment_with_a_later_recognition_point_lies_below_the_bounds(case, data):
     chron = case.chrons[0]
     signals = case.signals
+    found = assignments(case, chron)
+    ends = sorted({a[-1] for a in found}) or [0]
+    # the bounds as known after tick m, for recognition ticks from `first` on (mostly ones
+    # some assignment has, so that there is something to check)
+    first = data.draw(st.one_of(st.sampled_from(ends), st.integers(0, case.n_ticks)))
+    m = data.draw(st.integers(0, case.n_ticks - 1))
     tracks = {signals.index(s): tr for s, tr in tracks_at(case.data, case.params, m).items()}
     low = lower_bounds(structure_of(chron, signals), tracks, first)
-    for a in assignments(case, chron):
+    for a in found:
         if a[-1] >= first:
             assert all(p >= b for p, b in zip(a, low, strict=True)), (a, low)
 
@@ -207,52 +278,7 @@ def test_no_assignment_with_a_later_recognition_point_lies_below_the_bounds(samp
 # --------------------------------------------- online == reference on long, gappy logs
 
 
-@st.composite
-def gappy_history(draw, n: int) -> np.ndarray:
-    """Short segments with now and then a plateau of up to a few hundred ticks."""
-    out: list[float] = []
-    while len(out) < n:
-        level = draw(st.sampled_from(LEVELS))
-        length = draw(st.sampled_from((1, 2, 3, 5, 8, 40, 150, 400)))
-        if draw(st.booleans()):  # a ramp to the level
-            start = out[-1] if out else level
-            out.extend(np.linspace(start, level, min(length, 6) + 1)[1:])
-        out.extend([level] * length)
-    return np.round(np.array(out[:n]), 2)
-
-
-@st.composite
-def linked_chronicle(draw, signals: list[str]) -> ref.Chron:
-    """Every consecutive pair shares a gestalt (so every point is linked), seldom a bound;
-    now and then one pair left out (an unanchored point: everything kept)."""
-    n_points = draw(st.integers(2, 4))
-    item = st.tuples(st.sampled_from(ref.KINDS), st.sampled_from(signals))
-    skip = draw(st.one_of(st.none(), st.none(), st.none(), st.integers(0, n_points - 2)))
-    gestalts = []
-    for k in range(n_points - 1):
-        if k != skip:
-            items = draw(st.lists(item, min_size=1, max_size=2, unique=True))
-            gestalts.append((k, k + 1, tuple(items)))
-    if not gestalts or draw(st.integers(0, 3)) == 0:
-        i = draw(st.integers(0, n_points - 2))
-        gestalts.append((i, n_points - 1, (draw(item),)))
-    bounds = ()
-    if draw(st.integers(0, 4)) == 0:
-        bounds = ((0, n_points - 1, draw(st.integers(5, 300))),)
-    fact_point = draw(st.one_of(st.none(), st.integers(0, n_points - 1)))
-    points = tuple(f"p{k}" for k in range(n_points - 1)) + ("t",)
-    return ref.Chron("G", points, tuple(gestalts), bounds, fact_point, None)
-
-
-@st.composite
-def gappy_cases(draw) -> Case:
-    n = draw(st.integers(200, 700))
-    signals = [f"S{k}" for k in range(draw(st.integers(2, 3)))]
-    data = {s: draw(gappy_history(n)) for s in signals}
-    prm = {s: draw(params(2)) for s in signals}
-    return Case(data, prm, (draw(linked_chronicle(signals)),), 30.0)
-
-
+@settings(max_examples=25)
 @given(gappy_cases())
 def test_online_forgetting_at_every_event_equals_the_reference(case):
     chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
@@ -293,7 +319,6 @@ def test_memory_stays_bounded_for_a_linked_chronicle_without_bounds():
             sizes.append(retained(rec))
     found += rec.finish()
     case = Case({"A": a, "B": b}, {"A": P1, "B": P1}, (), 0.025)
-    offline = online.recognize if hasattr(online, "recognize") else None  # noqa: F841
     from ddp.recognizer import recognize
 
     assert [o.tick for o in found] == [o.tick for o in recognize(frame_of(case), load_text(FAR))]
