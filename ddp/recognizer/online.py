@@ -1,10 +1,12 @@
 """Online recognition: one tick at a time, the offline result, each occurrence reported once.
 
-Per tick the recognizer only updates the qualitative state of every channel with a few
-numpy operations (levels, run lengths, the running max/min that decide edges). It calls
-clingo only when something qualitative happens: a valid run closes, a raw run becomes
-long enough to be valid (which may complete an edge), or a belief-base fact is asserted
-or retracted. Each call grounds the program on the retained intervals, with the open runs
+Per tick the recognizer only compares each channel's value with its thresholds (a few
+numpy operations on the whole row); the running max/min that decide edges is folded in a
+block of rows at a time. It calls clingo only when something qualitative happens (a valid
+run closes, a raw run becomes long enough to be valid, which may complete an edge, or a
+belief-base fact is asserted or retracted) and a relaxation of the chronicle checked in
+Python (each point in its own runs and edges, before the next point, in the ones they
+share) says an occurrence may start where the event can change things. Each call grounds the program on the retained intervals, with the open runs
 assumed to go on for a look-ahead; an occurrence at tick ``t`` becomes certain at
 ``t + D - 1`` (``D``: the chronicle's largest minimum duration) unless another event
 comes first, in which case it is recomputed. Runs, edges and fact intervals that no
