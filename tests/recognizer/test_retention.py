@@ -35,6 +35,7 @@ from . import reference as ref
 from .strategies import LEVELS, Case, frame_of, load_text, params, run_online
 
 P1 = ref.Params(0.8, 0.2, 1, 1, 0.05)
+EXAMPLES = settings.default.max_examples  # the profile's (conftest.py): scaled below
 LEVEL = {"H": H, "L": L}
 
 # ------------------------------------------------------------------------------ tracks
@@ -257,7 +258,7 @@ def small_cases(draw) -> Case:
     return Case(data, prm, (chron,))
 
 
-@settings(max_examples=300)
+@settings(max_examples=4 * EXAMPLES)  # cheap: brute force on a few dozen ticks
 @given(small_cases(), st.data())
 def test_no_assignment_with_a_later_recognition_point_lies_below_the_bounds(case, data):
     chron = case.chrons[0]
@@ -278,7 +279,7 @@ def test_no_assignment_with_a_later_recognition_point_lies_below_the_bounds(case
 # --------------------------------------------- online == reference on long, gappy logs
 
 
-@settings(max_examples=25)
+@settings(max_examples=max(10, EXAMPLES // 3))  # hundreds of ticks, clingo at every event
 @given(gappy_cases())
 def test_online_forgetting_at_every_event_equals_the_reference(case):
     chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
