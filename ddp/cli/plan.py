@@ -23,7 +23,7 @@ def plan(
 ) -> int:
     """Plan for a PDDL DOMAIN and PROBLEM; every plan is validated before it is printed.
 
-    Prints one action a line, e.g. (go-in-rm roomb). Exit 0 with a plan, 1 when the
+    Prints one action a line, e.g. (go-in-rm roomb doorb). Exit 0 with a plan, 1 when the
     problem is unsolvable or the planner timed out (the reason on stderr), 2 for
     malformed PDDL (FILE:LINE:COL: message).
     """

@@ -7,7 +7,7 @@ domain's problems.
 
     from ddp.planning import plan, plan_problem
     result = plan("domains/pddl/office/domain.pddl", "domains/pddl/office/problems/office-5.pddl")
-    result.actions   # ['(go-to-door roomb)', '(go-in-rm roomb)', ...]
+    result.actions   # ['(go-to-door roomd)', '(go-in-rm roomd doord)', ...]
 """
 
 from __future__ import annotations

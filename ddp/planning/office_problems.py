@@ -2,8 +2,10 @@
 
 Rooms are ``rooma``, ``roomb``, ... (``roomaa`` after ``roomz``), each with one door
 ``doora``, ``doorb``, ... opening on the corridor, matching arena names. Letters lie in
-rooms and are addressed to other rooms; the goal is every letter delivered. Placement is
-drawn from a seeded ``numpy.random.Generator``, so a size and a seed fix the problem.
+rooms and are addressed to other rooms; the goal is every letter delivered. Doors named
+in ``blocked`` start out impassable (``(blocked doorX)``: ``go-in-rm`` cannot use them).
+Placement is drawn from a seeded ``numpy.random.Generator``, so a size and a seed fix the
+problem.
 
 ``python -m ddp.planning.office_problems [DIR]`` writes ``office-{2,5,20,50}.pddl``.
 """
@@ -39,10 +41,12 @@ class OfficeProblem:
     doors: tuple[str, ...]
     letters: dict[str, tuple[str, str]]  # letter -> (room it lies in, destination room)
     start: str = "corridor"  # "corridor", or a room the robot starts in
+    blocked: tuple[str, ...] = ()  # doors that cannot be passed
 
     def init(self) -> list[str]:
         facts = ["(in-corridor)"] if self.start == "corridor" else [f"(in-room {self.start})"]
         facts += [f"(door-of {d} {r})" for d, r in zip(self.doors, self.rooms, strict=True)]
+        facts += [f"(blocked {d})" for d in self.blocked]
         for letter, (here, there) in self.letters.items():
             facts += [f"(letter-at {letter} {here})", f"(destination {letter} {there})"]
         return facts
@@ -61,8 +65,10 @@ class OfficeProblem:
         ]
         if self.letters:
             objects.append(block(list(self.letters), 10) + " - letter")
+        blocked = f", blocked doors: {len(self.blocked)}" if self.blocked else ""
         return (
-            f"; {len(self.rooms)} rooms on one corridor, letters to deliver: {len(self.letters)}.\n"
+            f"; {len(self.rooms)} rooms on one corridor, letters to deliver: "
+            f"{len(self.letters)}{blocked}.\n"
             f"(define (problem {self.name})\n"
             "  (:domain office)\n"
             "  (:objects\n    " + "\n    ".join(objects) + ")\n"
@@ -72,11 +78,16 @@ class OfficeProblem:
 
 
 def office_problem(
-    rooms: int, letters: int | None = None, seed: int = 0, start: str = "corridor"
+    rooms: int,
+    letters: int | None = None,
+    seed: int = 0,
+    start: str = "corridor",
+    blocked: tuple[str, ...] = (),
 ) -> OfficeProblem:
-    """A problem with ``rooms`` rooms (>= 2) and ``letters`` letters.
+    """A problem with ``rooms`` rooms (>= 2), ``letters`` letters and ``blocked`` doors.
 
-    By default there are ``rooms // 2`` letters below 10 rooms and ``rooms // 5`` from 10 on.
+    By default there are ``rooms // 2`` letters below 10 rooms and ``rooms // 5`` from 10 on,
+    and no door is blocked.
     """
     if rooms < 2:
         raise ValueError("an office problem needs at least 2 rooms")
@@ -85,12 +96,15 @@ def office_problem(
     doors = tuple(f"door{suffix(i)}" for i in range(rooms))
     if start != "corridor" and start not in names:
         raise ValueError(f"start {start!r} is neither 'corridor' nor a room")
+    unknown = [d for d in blocked if d not in doors]
+    if unknown:
+        raise ValueError(f"blocked {', '.join(unknown)}: not a door of {rooms} rooms")
     rng = np.random.default_rng(seed)
     placed = {}
     for k in range(count):
         here, there = rng.choice(rooms, size=2, replace=False)
         placed[f"letter{k + 1}"] = (names[int(here)], names[int(there)])
-    return OfficeProblem(f"office-{rooms}", names, doors, placed, start)
+    return OfficeProblem(f"office-{rooms}", names, doors, placed, start, tuple(blocked))
 
 
 def write_standard_problems(directory: Path | None = None) -> list[Path]:

@@ -9,6 +9,7 @@ problems are cached by path and modification time; callers get a copy they may c
 
 from __future__ import annotations
 
+import os
 import re
 import warnings
 from functools import lru_cache
@@ -120,7 +121,8 @@ def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
     """Validate a PDDL domain or problem file; a one-line summary, ``InputError`` if bad.
 
     A problem is checked against ``domain``, or else the ``domain.pddl`` in its folder or
-    the folder above (the layout of ``domains/pddl/NAME/``).
+    the folder above (the layout of ``domains/pddl/NAME/``), or else the domain that a
+    scenario ``*.toml`` next to it names for it (``[deliberation] problem``, ``domain``).
     """
     path = Path(path)
     try:
@@ -141,9 +143,35 @@ def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
                 domain = candidate
                 break
         else:
-            raise InputError(path, "a PDDL problem: no domain.pddl found next to it or above")
+            domain = _scenario_domain(path)
+        if domain is None:
+            raise InputError(
+                path,
+                "a PDDL problem: no domain.pddl found next to it or above, "
+                "and no scenario next to it names its domain",
+            )
     parsed = read_problem(domain, path)
     return f"ok (PDDL problem {parsed.name}: {len(parsed.all_objects)} objects, domain {domain})"
+
+
+def _scenario_domain(problem: Path) -> Path | None:
+    """The ``[deliberation] domain`` of a scenario TOML in the problem's folder whose
+    ``problem`` is this file (paths relative to that folder), if one exists."""
+    import tomllib
+
+    for toml in sorted(problem.parent.glob("*.toml")):
+        try:
+            section = tomllib.loads(toml.read_text(encoding="utf-8")).get("deliberation", {})
+        except (OSError, tomllib.TOMLDecodeError):
+            continue  # not a scenario this check can use; ddp check FILE.toml reports it
+        named, domain = section.get("problem"), section.get("domain")
+        if not isinstance(named, str) or not isinstance(domain, str):
+            continue
+        if (problem.parent / named).resolve() == problem.resolve():
+            candidate = Path(os.path.normpath(problem.parent / domain))
+            if candidate.is_file():
+                return candidate
+    return None
 
 
 def _strip_comments(text: str) -> str:

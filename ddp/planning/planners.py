@@ -104,13 +104,13 @@ def plan_problem(
 
 
 def action_to_pddl(action: Any) -> str:
-    """``(go-in-rm roomb)`` for a unified-planning action instance."""
+    """``(go-in-rm roomb doorb)`` for a unified-planning action instance."""
     words = [action.action.name, *(str(p) for p in action.actual_parameters)]
     return "(" + " ".join(words) + ")"
 
 
 def plan_from_pddl(problem: up_model.Problem, actions: list[str]) -> up_plans.SequentialPlan:
-    """The unified-planning plan for actions written ``(go-in-rm roomb)``."""
+    """The unified-planning plan for actions written ``(go-in-rm roomb doorb)``."""
     from unified_planning.plans import ActionInstance, SequentialPlan
 
     steps = []

@@ -17,7 +17,7 @@ class PlanResult:
 
     ``status`` is ``solved``, ``unsolvable``, ``timeout``, ``unsupported`` (the planner
     cannot handle the problem's features) or ``error`` (the planner failed, or its plan
-    did not validate). ``actions`` are in PDDL syntax, e.g. ``(go-in-rm roomb)``;
+    did not validate). ``actions`` are in PDDL syntax, e.g. ``(go-in-rm roomb doorb)``;
     ``seconds`` is the wall time of planning plus validation.
     """
 

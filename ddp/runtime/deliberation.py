@@ -3,7 +3,7 @@ bridge, planner and executor (paper Fig. 4), set up from a scenario's ``[deliber
 
 ```toml
 [deliberation]
-domain = "domain.pddl"                 # PDDL domain (relative to the scenario folder)
+domain = "../../domains/pddl/office/domain.pddl"   # PDDL domain (relative to the folder)
 problem = "problem.pddl"               # objects, initial state and (default) goal
 goal = ["Delivered(letter1)"]          # optional: replaces the problem's goal
 influence = "../../domains/pddl/office/influence.txt"

@@ -55,7 +55,7 @@ class GroundOperator:
 
 
 def parse_action(text: str) -> tuple[str, tuple[str, ...]]:
-    """``(go-in-rm roomb)`` → ``("go-in-rm", ("roomb",))``."""
+    """``(go-in-rm roomb doorb)`` → ``("go-in-rm", ("roomb", "doorb"))``."""
     words = text.strip().strip("()").split()
     if not words:
         raise ValueError(f"not a PDDL action: {text!r}")

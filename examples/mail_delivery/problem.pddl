@@ -2,7 +2,7 @@
 ; delivered. letter2 only matters when a new goal Delivered(letter2) arrives during the
 ; run (the new_goal fault).
 (define (problem mail-delivery)
-  (:domain office-mission)
+  (:domain office)
   (:objects
     rooma roomb roomc - room
     doora doorb doorc - door

@@ -1,7 +1,7 @@
 ; The robot starts in the mail room, where letter1 for roomb lies: pick it up, leave the
 ; mail room, go along the corridor to roomb and deliver the letter.
 (define (problem mail-delivery-mailroom)
-  (:domain office-mission)
+  (:domain office)
   (:objects
     mailroom rooma roomb roomc - room
     doorm doora doorb doorc - door

@@ -97,7 +97,7 @@ def test_load_run_directory_with_plan_log():
     assert base.query("InRoom(X)") == [{"X": "rooma"}]
     assert base.query("CloseTo(X)", at=13.0) == [{"X": "rooma"}]
     assert base.why("InRoom(rooma)").source.detail["points"]["t4"] == 24.0
-    assert run.plans.plan() == ["(go-to-door rooma)", "(go-in-rm rooma)"]
+    assert run.plans.plan() == ["(go-to-door rooma)", "(go-in-rm rooma doora)"]
     assert run.plans.goals() == ["(in-room rooma)"]
     # run.json lists the office rules: exclusivity applies to new facts
     base.assert_external("InRoom(roomb)", 30.0, Source.external("test"))

@@ -50,7 +50,7 @@ def test_scripted_session_through_stdin():
     assert "Hi(CloseToDoor)" in out  # the gestalts
     assert "asserted   At(doorb)" in out and "accepted   CloseTo(roomb)" in out
     assert "X = roomb" in out
-    assert "(go-in-rm rooma)" in out and "(in-room rooma)" in out
+    assert "(go-in-rm rooma doora)" in out and "(in-room rooma)" in out
     assert out.count("X = rooma") == 1
 
 

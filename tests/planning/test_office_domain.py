@@ -41,10 +41,46 @@ def test_domain_has_the_operators_and_predicates():
         "carrying",
         "letter-at",
         "delivered",
+        "blocked",
     ):
         assert predicate in names
     go_in = domain.action("go-in-rm")
-    assert [str(p) for p in go_in.preconditions] == ["(close-to(r) and in-corridor)"]
+    assert [p.name for p in go_in.parameters] == ["r", "d"]
+    assert [str(p) for p in go_in.preconditions] == [
+        "(close-to(r) and in-corridor and door-of(d, r) and (not blocked(d)))"
+    ]
+
+
+@pytest.mark.parametrize("rooms", [5, 20])
+def test_plans_go_into_a_room_through_its_own_door(rooms):
+    from ddp.planning import plan
+
+    generated = office_problem(rooms)
+    door_of = dict(zip(generated.rooms, generated.doors, strict=True))
+    actions = plan(OFFICE_DOMAIN, office_problem_file(rooms)).actions
+    entries = [a.strip("()").split()[1:] for a in actions if a.startswith("(go-in-rm ")]
+    assert entries
+    assert all(door == door_of[room] for room, door in entries), entries
+
+
+def test_a_blocked_door_rules_its_room_out(tmp_path):
+    """Blocking the door of a room a letter must reach makes the problem unsolvable;
+    blocking the door of a room no letter involves changes nothing."""
+    from ddp.planning import plan
+
+    free = office_problem(5)
+    door_of = dict(zip(free.rooms, free.doors, strict=True))
+    involved = {room for trip in free.letters.values() for room in trip}
+    needed = door_of[sorted(involved)[0]]
+    idle = door_of[sorted(set(free.rooms) - involved)[0]]
+    path = tmp_path / "office-5-blocked.pddl"
+    path.write_text(office_problem(5, blocked=(needed,)).to_pddl())
+    assert f"(blocked {needed})" in path.read_text()
+    assert plan(OFFICE_DOMAIN, path).status == "unsolvable"
+    path.write_text(office_problem(5, blocked=(idle,)).to_pddl())
+    assert plan(OFFICE_DOMAIN, path).solved
+    with pytest.raises(ValueError, match="not a door"):
+        office_problem(5, blocked=("doorz",))
 
 
 def test_plans_are_close_to_one_door_at_a_time():
@@ -122,6 +158,6 @@ def test_detour_is_dropped_and_the_rest_kept():
     from ddp.planning.planners import plan_from_pddl
 
     problem = read_problem(OFFICE_DOMAIN, office_problem_file(2))
-    steps = ["(go-to-door roomb)", "(go-to-door rooma)", "(go-in-rm rooma)"]
+    steps = ["(go-to-door roomb)", "(go-to-door rooma)", "(go-in-rm rooma doora)"]
     shorter = without_detours(plan_from_pddl(problem, steps))
-    assert [str(a) for a in shorter.actions] == ["go-to-door(rooma)", "go-in-rm(rooma)"]
+    assert [str(a) for a in shorter.actions] == ["go-to-door(rooma)", "go-in-rm(rooma, doora)"]

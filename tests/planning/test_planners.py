@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from cases import IPC, OFFICE_DOMAIN, PYPERPLAN_IPC, UNSOLVABLE, office_problem_file
+from cases import IPC, OFFICE_DOMAIN, PYPERPLAN_IPC, ROOT, UNSOLVABLE, office_problem_file
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.shortcuts import PlanValidator
 
@@ -162,6 +162,23 @@ def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
     lonely.write_text("(define (problem p) (:domain d) (:init) (:goal (and)))")
     with pytest.raises(InputError):
         check_pddl(lonely)
+
+
+def test_check_pddl_takes_the_domain_a_scenario_names_for_the_problem(tmp_path):
+    from ddp.planning import check_pddl
+
+    mission = ROOT / "examples" / "mail_delivery"
+    assert "mail-delivery-mailroom" in check_pddl(mission / "problem_mailroom.pddl")
+    problem = tmp_path / "mission.pddl"
+    problem.write_text(office_problem_file(2).read_text())
+    other = tmp_path / "other.toml"
+    other.write_text(f'[deliberation]\ndomain = "{OFFICE_DOMAIN}"\nproblem = "elsewhere.pddl"\n')
+    with pytest.raises(InputError, match="no scenario next to it names its domain"):
+        check_pddl(problem)
+    (tmp_path / "scenario.toml").write_text(
+        f'[deliberation]\ndomain = "{OFFICE_DOMAIN}"\nproblem = "mission.pddl"\n'
+    )
+    assert check_pddl(problem).endswith(f"domain {OFFICE_DOMAIN})")
 
 
 def test_fast_downward_does_not_use_the_current_directory(tmp_path, monkeypatch):

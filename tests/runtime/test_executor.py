@@ -1,7 +1,8 @@
 """The executor's rules with a tiny fake belief base and planner (no clingo, no physics).
 
-Operators come from the real mission domain (grounded by unified-planning), so the
-preconditions and effects are the ones the mission runs with; the belief base is a set.
+Operators come from the real office domain and the mission's problem (grounded by
+unified-planning), so the preconditions and effects are the ones the mission runs with;
+the belief base is a set.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from ddp.beliefbase.atoms import Atom
 from ddp.runtime.executor import Executor, ExecutorConfig, Planned
 from ddp.runtime.operators import ground, project
 
-MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"
+ROOT = Path(__file__).resolve().parents[2]
+MISSION = ROOT / "examples" / "mail_delivery"
+OFFICE_DOMAIN = ROOT / "domains" / "pddl" / "office" / "domain.pddl"
 PLAN = ["(go-to-door roomb)", "(go-in-rm roomb doorb)", "(deliver letter1 roomb)"]
 STATIC = {"DoorOf(doora, rooma)", "DoorOf(doorb, roomb)", "Destination(letter1, roomb)"}
 
@@ -24,7 +27,7 @@ STATIC = {"DoorOf(doora, rooma)", "DoorOf(doorb, roomb)", "Destination(letter1, 
 def problem():
     from ddp.planning import read_problem
 
-    return read_problem(MISSION / "domain.pddl", MISSION / "problem.pddl")
+    return read_problem(OFFICE_DOMAIN, MISSION / "problem.pddl")
 
 
 class FakeBeliefs:

@@ -34,7 +34,8 @@ def line_of(folder: Path, start: str) -> int:
 
 def test_mission_section_is_read() -> None:
     config = DeliberationConfig.from_scenario(load_scenario(MISSION))
-    assert config.domain.name == "domain.pddl" and config.planner == "fast-downward"
+    assert config.domain.resolve() == ROOT / "domains" / "pddl" / "office" / "domain.pddl"
+    assert config.planner == "fast-downward"
     assert config.executor.timeout_for("go-in-rm") == 40.0
     assert config.executor.timeout_for("deliver") == config.executor.default_timeout_s
     assert config.executor.failure_beliefs == {"go-in-rm": ["Blocked(?d)"]}
