@@ -17,6 +17,7 @@ from ddp.errors import InputError
 
 if TYPE_CHECKING:
     import polars as pl
+    import pyarrow as pa
 
 IPC_SUFFIXES = (".arrow", ".arrows", ".ipc", ".feather")
 SUFFIXES = (".parquet", ".csv", *IPC_SUFFIXES)
@@ -86,6 +87,18 @@ def _read_ipc(path: Path) -> pl.DataFrame:
         return pl.from_arrow(ipc.open_file(path).read_all())
     except pa.ArrowInvalid:
         pass
+    return pl.from_arrow(read_stream(path))
+
+
+def read_stream(path: str | Path) -> pa.Table:
+    """Every complete batch of an Arrow IPC stream, even one cut short by a crash.
+
+    This is how a run's logs survive a crash: the recorder appends batches as it goes,
+    and whatever was flushed before the crash reads back here.
+    """
+    import pyarrow as pa
+    import pyarrow.ipc as ipc
+
     batches = []
     with pa.OSFile(str(path), "rb") as source:
         try:
@@ -100,7 +113,7 @@ def _read_ipc(path: Path) -> pl.DataFrame:
                 break
             except (pa.ArrowInvalid, OSError):  # truncated: keep the complete batches
                 break
-    return pl.from_arrow(pa.Table.from_batches(batches, schema=schema))
+    return pa.Table.from_batches(batches, schema=schema)
 
 
 def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> ActivationLog:

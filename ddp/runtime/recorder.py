@@ -16,28 +16,12 @@ import pyarrow as pa
 import pyarrow.ipc as ipc
 import pyarrow.parquet as pq
 
+from ddp.logio import read_stream
 from ddp.sim.world import Pose, Truth
 
+__all__ = ["Recorder", "read_stream"]
+
 TRUTH_COLUMNS = ("x", "y", "theta", "region", "contact", "odom_x", "odom_y", "odom_theta")
-
-
-def read_stream(path: str | Path) -> pa.Table:
-    """Every complete batch of an Arrow IPC stream, even one cut short by a crash."""
-    batches = []
-    with pa.OSFile(str(path), "rb") as f:
-        try:
-            reader = ipc.open_stream(f)
-        except pa.ArrowInvalid:
-            return pa.table({})
-        schema = reader.schema
-        while True:
-            try:
-                batches.append(reader.read_next_batch())
-            except StopIteration:
-                break
-            except (pa.ArrowInvalid, OSError):
-                break
-    return pa.Table.from_batches(batches, schema=schema)
 
 
 class _Stream:
