@@ -6,15 +6,12 @@ from pathlib import Path
 
 import click
 
+from ddp.cli._options import log_and_chronicles
+
 
 @click.command(name="plot")
-@click.argument("log", type=click.Path(dir_okay=False))
-@click.option(
-    "--chronicles",
-    "-c",
-    "chronicle_files",
-    multiple=True,
-    type=click.Path(dir_okay=False),
+@log_and_chronicles(
+    required=False,
     help="Recognize these chronicles and mark their occurrences (and use their thresholds).",
 )
 @click.option(

@@ -6,15 +6,12 @@ import json
 
 import click
 
+from ddp.cli._options import log_and_chronicles
+
 
 @click.command(name="qa")
-@click.argument("log", type=click.Path(dir_okay=False))
-@click.option(
-    "--chronicles",
-    "-c",
-    "chronicle_files",
-    multiple=True,
-    type=click.Path(dir_okay=False),
+@log_and_chronicles(
+    required=False,
     help="Use the signal parameters of these chronicle files (default: hi=0.8 lo=0.2 min=1 tick tol=0.05 for every signal).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON object instead of tables.")

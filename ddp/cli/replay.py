@@ -7,16 +7,12 @@ import sys
 
 import click
 
+from ddp.cli._options import log_and_chronicles
+
 
 @click.command(name="replay")
-@click.argument("log", type=click.Path(dir_okay=False))
-@click.option(
-    "--chronicles",
-    "-c",
-    "chronicle_files",
-    multiple=True,
+@log_and_chronicles(
     required=True,
-    type=click.Path(dir_okay=False),
     help="Chronicle file (.chr); repeat for several.",
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object per occurrence and line.")
