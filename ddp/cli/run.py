@@ -12,14 +12,9 @@ import click
 def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) -> None:  # noqa: ANN001
     """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available,
     with the executor's operators as bands when the run had a plan."""
-    try:
-        from ddp.recognizer.plot import plot_activations
-    except ImportError:
-        from ddp.sim.render import plot_activations_simple
-
-        plot_activations_simple(frame, path, title=title)
-        return
     import matplotlib.pyplot as plt
+
+    from ddp.recognizer.plot import plot_activations
 
     occurrences = recognition.occurrences if recognition is not None else ()
     chronicles = recognition.chronicles if recognition is not None else None
@@ -32,8 +27,32 @@ def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) 
     plt.close(fig)
 
 
+# The examples shipped with the source tree; `ddp run` alone runs the mail-delivery mission,
+# and `ddp run NAME` any example by its folder name.
+EXAMPLES_DIR = Path(__file__).resolve().parents[2] / "examples"
+DEFAULT_SCENARIO = "mail_delivery"
+
+
+def resolve_scenario(scenario: Path | None) -> Path:
+    """A scenario folder or file as given, else a shipped example of that name."""
+    from ddp.errors import InputError
+
+    if scenario is None:
+        scenario = Path(DEFAULT_SCENARIO)
+    if scenario.exists():
+        return scenario
+    example = EXAMPLES_DIR / scenario
+    if len(scenario.parts) == 1 and example.is_dir():
+        return example
+    known = sorted(p.parent.name for p in EXAMPLES_DIR.glob("*/scenario.toml"))
+    hint = f"; shipped examples: {', '.join(known)}" if known else ""
+    raise InputError(
+        scenario, f"no such scenario: a folder with scenario.toml, or a scenario .toml file{hint}"
+    )
+
+
 @click.command(name="run")
-@click.argument("scenario", type=click.Path(path_type=Path))
+@click.argument("scenario", type=click.Path(path_type=Path), required=False)
 @click.option(
     "--seconds", type=float, default=None, help="Simulated seconds (default: the scenario's)."
 )
@@ -65,7 +84,7 @@ def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) 
     "--shell", "open_shell", is_flag=True, help="Open the belief-base shell when the run ends."
 )
 def run(
-    scenario: Path,
+    scenario: Path | None,
     seconds: float | None,
     seed: int | None,
     out: Path | None,
@@ -78,6 +97,9 @@ def run(
     open_shell: bool,
 ) -> int:
     """Run SCENARIO (a folder with scenario.toml) and write its run directory.
+
+    SCENARIO may also name a shipped example (example1, mail_delivery); without it the
+    mail-delivery mission runs.
 
     Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
     --no-plots) activations.png and trajectory.png, and plan.jsonl for a scenario with
@@ -96,7 +118,7 @@ def run(
     from ddp.scenario import build, default_run_dir, load_scenario, write_run_json
 
     console = Console(stderr=True)
-    sc = load_scenario(scenario)
+    sc = load_scenario(resolve_scenario(scenario))
     seed_ = sc.seed if seed is None else seed
     secs = sc.seconds if seconds is None else seconds
     run_dir = out if out is not None else default_run_dir(sc, seed_)

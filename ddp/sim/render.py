@@ -2,7 +2,6 @@
 
 - :func:`draw_arena` — walls, doors, rooms, obstacles, start poses on an axes;
 - :func:`plot_trajectory` — a run's true and dead-reckoned paths over the arena, to PNG;
-- :func:`plot_activations_simple` — activation histories, one band per behavior;
 - :func:`animate` — an animated GIF of the robot moving (pillow writer).
 """
 
@@ -87,28 +86,6 @@ def plot_trajectory(arena: Arena, truth: Any, path: str | Path, title: str = "")
         ax.plot(x[-1], y[-1], "o", color="tab:blue")
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title(title or arena.name)
-    out = Path(path)
-    fig.savefig(out, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return out
-
-
-def plot_activations_simple(frame: Any, path: str | Path, title: str = "") -> Path:
-    """One band per behavior, activation in [0, 1] over time (Fig. 3 style)."""
-    plt = _pyplot()
-    signals = [c for c in frame.columns if c != "time"]
-    t = frame["time"].to_numpy()
-    fig, axes = plt.subplots(len(signals), 1, figsize=(8, 0.7 * len(signals) + 0.8), sharex=True)
-    if len(signals) == 1:
-        axes = [axes]
-    for ax, s in zip(axes, signals, strict=True):
-        ax.fill_between(t, frame[s].to_numpy(), color="tab:blue", alpha=0.6, linewidth=0)
-        ax.set_ylim(0, 1.05)
-        ax.set_yticks([])
-        ax.set_ylabel(s, rotation=0, ha="right", va="center", fontsize=8)
-    axes[-1].set_xlabel("time (s)")
-    if title:
-        axes[0].set_title(title)
     out = Path(path)
     fig.savefig(out, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -133,3 +133,16 @@ def test_unknown_behavior_in_the_influence_matrix_exits_2_cleanly(tmp_path):
     assert done.stderr.startswith(f"{bad}:{line}:1: ")
     assert "unknown behavior 'Wandr'" in done.stderr
     assert "Traceback" not in done.stderr and "extern" not in done.stderr
+
+
+def test_scenario_names_and_the_default(tmp_path, monkeypatch, capsys):
+    from ddp.cli.run import resolve_scenario
+
+    monkeypatch.chdir(tmp_path)  # nothing named like an example here
+    assert resolve_scenario(None) == EXAMPLE.parent / "mail_delivery"
+    assert resolve_scenario(Path("example1")) == EXAMPLE
+    (tmp_path / "example1").mkdir()  # a folder of the user's own wins over the example
+    assert resolve_scenario(Path("example1")) == Path("example1")
+    assert main(["run", "no_such_scenario"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("no_such_scenario:1:1: ") and "example1, mail_delivery" in err
