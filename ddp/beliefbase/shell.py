@@ -7,11 +7,12 @@ and count in ``errors``; nothing raises.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Protocol
 
 from ddp.beliefbase.base import BeliefBase
 from ddp.beliefbase.query import QueryError, match_query, parse_line
-from ddp.beliefbase.records import Source
+from ddp.beliefbase.records import Event, Source
 
 HELP = """\
 Commands (a final '.' is optional; variables start with a capital letter, objects do not):
@@ -39,16 +40,32 @@ class PlanProvider(Protocol):
 class Shell:
     """Answers queries about a belief base; ``execute(line) -> str``."""
 
-    def __init__(self, belief_base: BeliefBase, plan_provider: PlanProvider | None = None) -> None:
+    def __init__(
+        self,
+        belief_base: BeliefBase,
+        plan_provider: PlanProvider | None = None,
+        clock: Callable[[], float] | None = None,
+        on_change: Callable[[list[Event]], Any] | None = None,
+    ) -> None:
+        """``clock`` gives the current time (default: the belief base's latest change); a
+        live shell in a running loop passes the simulation clock, and ``on_change`` so that
+        the loop learns of the facts asserted or retracted here."""
         self.belief_base = belief_base
         self.plan_provider = plan_provider
+        self.clock = clock
+        self.on_change = on_change
         self.errors = 0
         self.last_error: QueryError | None = None  # of the last line, None if it was fine
         self.done = False
 
     @property
     def time_s(self) -> float:
-        return self.belief_base.time_s
+        return self.clock() if self.clock is not None else self.belief_base.time_s
+
+    def _changed(self, events: list[Event]) -> list[Event]:
+        if events and self.on_change is not None:
+            self.on_change(events)
+        return events
 
     def execute(self, line: str) -> str:
         """Run one line; the answer (``error: ...`` for a bad line, ``""`` for nothing)."""
@@ -76,8 +93,10 @@ class Shell:
         if at is not None and kind not in ("facts", "events"):
             raise QueryError(f"'at' does not go with {kind}")
         if kind == "assert":
-            events = bb.assert_external(
-                command.literals[0].ground(), self.time_s, Source.external("shell")
+            events = self._changed(
+                bb.assert_external(
+                    command.literals[0].ground(), self.time_s, Source.external("shell")
+                )
             )
             return _events(events) or f"{command.literals[0]} was already believed"
         if kind == "retract":
@@ -85,7 +104,7 @@ class Shell:
             if atom in bb.derived():
                 premises = ", ".join(map(str, bb.derived()[atom]))
                 return f"no: {atom} is derived from {premises}; retract a premise"
-            events = bb.retract(atom, self.time_s, "retracted in the shell")
+            events = self._changed(bb.retract(atom, self.time_s, "retracted in the shell"))
             if not events:
                 return f"no: {atom} is not believed"
             return _events(events)

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import click
 
+from ddp.cli._live_shell import PauseHook, ShellSession, shell_core
+
 
 def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) -> None:  # noqa: ANN001
     """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available,
@@ -83,6 +85,14 @@ def resolve_scenario(scenario: Path | None) -> Path:
 @click.option(
     "--shell", "open_shell", is_flag=True, help="Open the belief-base shell when the run ends."
 )
+@click.option(
+    "--shell-at",
+    "shell_at",
+    multiple=True,
+    type=float,
+    metavar="SECONDS",
+    help="Pause at this simulated time with the shell on the live belief base; repeatable.",
+)
 def run(
     scenario: Path | None,
     seconds: float | None,
@@ -95,6 +105,7 @@ def run(
     faults: tuple[str, ...],
     no_deliberation: bool,
     open_shell: bool,
+    shell_at: tuple[float, ...],
 ) -> int:
     """Run SCENARIO (a folder with scenario.toml) and write its run directory.
 
@@ -107,7 +118,8 @@ def run(
     to stdout as they happen, one line each (JSON lines with --json, run.json last).
     With [deliberation] the exit status is 0 when the mission's goal was reached, 1 when
     not. --shell opens the belief-base shell on the final in-memory state (also after
-    Ctrl-C).
+    Ctrl-C); --shell-at T pauses the run at simulated time T with the shell on the live
+    state ('continue' resumes, 'stop' ends the run).
     """
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
@@ -137,6 +149,15 @@ def run(
 
     skip = ("deliberation", "faults") if no_deliberation else ()
     parts = build(sc, seed_, run_dir, on_event=on_event, skip_sections=skip)
+    sessions: list[ShellSession] = []
+
+    def session() -> ShellSession:
+        if not sessions:
+            sessions.append(ShellSession(shell_core(parts, run_dir)))
+        return sessions[0]
+
+    if shell_at:
+        parts.loop.add_hook(PauseHook(shell_at, session))
     for warning in parts.warnings:
         console.print(f"[yellow]warning:[/yellow] {warning}")
     show = not quiet and sys.stderr.isatty()
@@ -191,33 +212,8 @@ def run(
             )
         console.print(f"run directory: {run_dir}")
     if open_shell:
-        _shell(parts, run_dir)
+        session().run(paused=False)
     if result.status == "interrupted":
         return 130
     goal_status = meta["summary"].get("goal_status")
     return 0 if goal_status in (None, "reached") else 1
-
-
-def _shell(parts, run_dir: Path) -> None:  # noqa: ANN001
-    """The belief-base shell on the run's in-memory state (or rebuilt from facts.jsonl)."""
-    from ddp.beliefbase.shell import Shell
-
-    delib = parts.loop.state.extras.get("deliberation")
-    if delib is not None:
-        core = Shell(delib.belief_base, delib)
-    else:
-        from ddp.beliefbase.runlog import load_run
-
-        run = load_run(run_dir)
-        core = Shell(run.belief_base, run.plans)
-    if sys.stdin.isatty() and sys.stdout.isatty():
-        from ddp.cli.shell import _interactive
-
-        _interactive(core)
-        return
-    for line in sys.stdin:
-        answer = core.execute(line)
-        if answer:
-            click.echo(answer)
-        if core.done:
-            break

@@ -268,6 +268,10 @@ class Deliberation:
     def retract(self, atom: Atom, time_s: float, reason: str = "retracted") -> list[Event]:
         return self._changed(self.belief_base.retract(atom, time_s, reason))
 
+    def beliefs_changed(self, events: list[Event]) -> list[Event]:
+        """Changes made outside the loop (the live shell): logged, mirrored, executor told."""
+        return self._changed(events)
+
     def _changed(self, events: list[Event]) -> list[Event]:
         for event in events:
             if event.event == RECOGNIZED:  # the recognition hook already logged it

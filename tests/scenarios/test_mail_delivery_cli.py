@@ -102,6 +102,50 @@ def test_shell_after_the_run_answers_on_the_live_belief_base(tmp_path):
     assert "Delivered(letter1)" in out.split("done deliver(letter1, roomb)")[-1]
 
 
+def _run_with_stdin(tmp_path, script: str, *args: str) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "ddp", "run", str(MISSION), "--quiet", "--no-plots"]
+    return subprocess.run(
+        [*command, "--out", str(tmp_path / "run"), *args],
+        input=script,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_shell_at_pauses_on_the_live_belief_base_and_continues(tmp_path):
+    # at 10 s the robot passes doora on its way to doorb: CloseTo(rooma), nothing entered yet
+    script = "?- CloseTo(X).\n?- InRoom(X).\nbogus ((\ncontinue\n"
+    done = _run_with_stdin(tmp_path, script, "--shell-at", "10")
+    assert done.returncode == 0, done.stderr  # resumed, and the mission still succeeds
+    assert done.stdout.splitlines()[:2] == ["X = rooma", "false."]
+    assert done.stderr.startswith("<stdin>:3:")
+    summary = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert summary["summary"]["goal_status"] == "reached"
+
+
+def test_stop_in_a_paused_shell_ends_the_run_there(tmp_path):
+    done = _run_with_stdin(tmp_path, "stop\n", "--shell-at", "5")
+    assert done.returncode == 1  # the goal was not reached
+    summary = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert summary["status"] == "stopped" and abs(summary["seconds"] - 5.0) < 0.05
+
+
+def test_a_fact_asserted_in_a_paused_shell_reaches_the_executor(tmp_path):
+    # the addressee takes the letter in the corridor: the rest of the plan is skipped
+    done = _run_with_stdin(tmp_path, "assert Delivered(letter1).\ncontinue\n", "--shell-at", "10")
+    assert done.returncode == 0, done.stderr
+    run = tmp_path / "run"
+    facts = [json.loads(x) for x in (run / "facts.jsonl").read_text().splitlines()]
+    asserted = [f for f in facts if f["event"] == "asserted" and f["fact"] == "Delivered(letter1)"]
+    assert len(asserted) == 1 and abs(asserted[0]["time"] - 10.0) < 1e-6
+    plan = [json.loads(x) for x in (run / "plan.jsonl").read_text().splitlines()]
+    skipped = {e["operator"] for e in plan if e["event"] == "skip"}
+    assert "deliver(letter1, roomb)" in skipped
+    reached = [e for e in plan if e["event"] == "goal_reached"]
+    assert len(reached) == 1 and reached[0]["time"] < 10.1
+
+
 def test_run_directory_replays_in_ddp_shell(tmp_path):
     out = tmp_path / "run"
     assert main(["run", str(MISSION), "--quiet", "--no-plots", "--out", str(out)]) == 0
