@@ -44,9 +44,8 @@ class ShellSession:
             answer = core.execute(line)
             if core.last_error is not None and not self.interactive:
                 col = core.last_error.col
-                click.echo(
-                    f"<stdin>:{self.line_number}:{col}: {_message(core.last_error)}", err=True
-                )
+                message = str(core.last_error).removeprefix(f"col {col}: ")
+                click.echo(f"<stdin>:{self.line_number}:{col}: {message}", err=True)
             elif answer:
                 click.echo(answer)
         return CONTINUE
@@ -102,8 +101,3 @@ def shell_core(parts: Any, run_dir: Path) -> Any:
 
     run = load_run(run_dir)
     return Shell(run.belief_base, run.plans)
-
-
-def _message(error: Exception) -> str:
-    text = str(error)
-    return text.split(": ", 1)[1] if text.startswith("col ") else text
