@@ -24,8 +24,8 @@ def plan(
     """Plan for a PDDL DOMAIN and PROBLEM; every plan is validated before it is printed.
 
     Prints one action a line, e.g. (go-in-rm roomb doorb). Exit 0 with a plan, 1 when the
-    problem is unsolvable or the planner timed out (the reason on stderr), 2 for
-    malformed PDDL (FILE:LINE:COL: message).
+    problem is unsolvable, the planner timed out or failed (the status and reason on
+    stderr), 2 for malformed PDDL (FILE:LINE:COL: message).
     """
     from ddp.planning.planners import UnknownPlanner, list_planners
     from ddp.planning.planners import plan as run_planner

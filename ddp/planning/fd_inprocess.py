@@ -6,6 +6,15 @@ of a replanning step's time. This engine is the same planner (same translator pa
 same ``downward`` binary, same lama-first configuration, same unified-planning plumbing
 for files, timeouts and results) with the translation done in-process. It registers with
 unified-planning's factory as ``fast-downward-inprocess``.
+
+The translator is a command-line program: it reports a task it cannot handle (object
+fluents, a derived predicate in an effect, an unreadable file) by ``raise
+SystemExit("Error: ...")``, and its ``__main__`` exits with 31 for a PDDL ``ParseError``
+and 20 for a ``MemoryError``. ``translate`` turns those into the exit code FD's driver
+would report, and a failed translation becomes a search command that prints the message
+and exits with that code, so unified-planning reports the failure like the driver's
+(``INTERNAL_ERROR``, ``MEMOUT``), not as "no plan". Any other exception from the
+translator propagates (``ddp.planning.planners`` makes it an ``error`` result).
 """
 
 from __future__ import annotations
@@ -21,6 +30,10 @@ from pathlib import Path
 from up_fast_downward.fast_downward import FastDownwardPDDLPlanner
 
 NAME = "fast-downward-inprocess"
+# FD's exit codes (driver/returncodes.py) for the translator
+TRANSLATE_OUT_OF_MEMORY = 20
+TRANSLATE_CRITICAL_ERROR = 30
+TRANSLATE_INPUT_ERROR = 31
 _DOWNWARD = Path(importlib.util.find_spec("up_fast_downward").origin).parent / "downward"
 
 
@@ -39,14 +52,39 @@ def _aliases() -> dict[str, list[str]]:
     return aliases
 
 
-def translate(domain: str, problem: str, sas_file: str) -> None:
-    """FD's translator (the ``fast_downward.translate`` package) on two PDDL files."""
+def translate(domain: str, problem: str, sas_file: str) -> tuple[int, str]:
+    """FD's translator (the ``fast_downward.translate`` package) on two PDDL files.
+
+    Returns the exit code FD's driver would report for it (0 when ``sas_file`` was
+    written) and, when not 0, the translator's message.
+    """
     from fast_downward.translate import main as translator
     from fast_downward.translate.options import set_options
+    from fast_downward.translate.pddl_parser import ParseError
 
     set_options([domain, problem, "--sas-file", sas_file])
-    with contextlib.redirect_stdout(io.StringIO()):
-        translator.main()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            translator.main()
+    except ParseError as exc:  # what the translator's __main__ exits 31 for
+        return TRANSLATE_INPUT_ERROR, str(exc)
+    except MemoryError:  # what it exits 20 for
+        return TRANSLATE_OUT_OF_MEMORY, "the translator ran out of memory"
+    except SystemExit as exc:  # the translator's sys.exit / raise SystemExit("Error: ...")
+        return _exit_code(exc)
+    return 0, ""
+
+
+def _exit_code(exc: SystemExit) -> tuple[int, str]:
+    """The exit code and message of ``SystemExit``, as the interpreter and FD's driver see
+    it: no code is 0, a message is 1 (which the driver reports as
+    ``TRANSLATE_CRITICAL_ERROR``)."""
+    code = exc.code
+    if code is None or code == 0:
+        return 0, ""
+    if isinstance(code, int):
+        return (TRANSLATE_CRITICAL_ERROR if code == 1 else code), f"exit code {code}"
+    return TRANSLATE_CRITICAL_ERROR, str(code)
 
 
 class InProcessFastDownward(FastDownwardPDDLPlanner):
@@ -62,11 +100,10 @@ class InProcessFastDownward(FastDownwardPDDLPlanner):
 
     def _get_cmd(self, domain_filename: str, problem_filename: str, plan_filename: str):
         sas = str(Path(plan_filename).parent / "output.sas")
-        try:
-            translate(domain_filename, problem_filename, sas)
-        except (Exception, SystemExit) as exc:  # reported as the planner's failure
-            message = f"translator failed: {type(exc).__name__}: {exc}"
-            return ["/bin/sh", "-c", f"echo {shlex.quote(message)} >&2; exit 1"]
+        code, message = translate(domain_filename, problem_filename, sas)
+        if code != 0:  # the search command reports the translator's failure
+            message = f"translator failed: {message}"
+            return ["/bin/sh", "-c", f"echo {shlex.quote(message)} >&2; exit {code}"]
         binary = _DOWNWARD / "builds" / "release" / "bin" / "downward"
         search = [arg.replace("\n", " ") for arg in _aliases()[self._alias]]
         # the search binary reads its task from stdin; exec keeps the timeout's kill on it

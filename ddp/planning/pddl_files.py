@@ -1,10 +1,16 @@
-"""Reading PDDL files with unified-planning, turning its exceptions into ``InputError``.
+"""Reading PDDL files with unified-planning, turning its complaints into ``InputError``.
 
-unified-planning's ``PDDLReader`` reports syntax errors as pyparsing exceptions (with line
-and column), semantic ones (undefined predicate or object, wrong arity) as ``SyntaxError``
-whose message holds ``line: L, col C``, and unknown types as a bare ``KeyError``. The domain
-is parsed on its own first so that an error is attributed to the right file. Parsed
-problems are cached by path and modification time; callers get a copy they may change.
+unified-planning's ``PDDLReader`` reports syntax errors as pyparsing exceptions
+(``ParseBaseException``, with line and column), semantic ones (undefined predicate or
+object, wrong arity or type) as the builtin ``SyntaxError`` whose message holds ``line: L,
+col C``, an invalid model (a name defined twice, an unsupported feature) as
+unified-planning's ``UPException`` subclasses, and an undeclared type of an object as a
+bare ``KeyError`` from its own ``types_map[name]``. Those, and a file that cannot be read
+or decoded, become an ``InputError`` with a position; any other exception (and a
+``KeyError`` raised deeper down than the reader itself) is a bug and propagates. The
+domain is parsed on its own first so that an error is attributed to the right file.
+Parsed problems are cached by path and modification time; callers get a copy they may
+change.
 """
 
 from __future__ import annotations
@@ -59,16 +65,38 @@ def _mtime(path: Path) -> float:
 def _read_cached(
     domain: str, _dmtime: float, problem: str | None, _pmtime: float
 ) -> up_model.Problem:
+    from pyparsing import ParseBaseException
+    from unified_planning.exceptions import UPException
     from unified_planning.io import PDDLReader
 
     quiet_environment()
-    blamed = problem if problem is not None else domain
+    blamed = Path(problem if problem is not None else domain)
     try:
         with warnings.catch_warnings():  # the reader uses deprecated pyparsing names
             warnings.simplefilter("ignore", DeprecationWarning)
             return PDDLReader().parse_problem(domain, problem)
-    except Exception as exc:  # the reader raises many unrelated types; map them all
-        raise _input_error(exc, Path(blamed)) from None
+    except (ParseBaseException, SyntaxError, UPException) as exc:
+        raise _input_error(exc, blamed) from None
+    except KeyError as exc:
+        if not _raised_by_reader(exc):
+            raise
+        raise _input_error(exc, blamed) from None
+    except OSError as exc:  # e.g. a directory
+        path = Path(exc.filename) if exc.filename else blamed
+        raise InputError(path, f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(blamed, f"not UTF-8 text: {exc.reason} at byte {exc.start}") from None
+
+
+def _raised_by_reader(exc: BaseException) -> bool:
+    """Whether the exception comes from a line of unified-planning's PDDL reader itself
+    (a lookup of a name read from the file), not from code the reader called."""
+    tb = exc.__traceback__
+    if tb is None:
+        return False
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb.tb_frame.f_globals.get("__name__") == "unified_planning.io.pddl_reader"
 
 
 def _input_error(exc: Exception, path: Path) -> InputError:

@@ -7,6 +7,11 @@ of their own (pyperplan runs in-process) are run in a forked child that is kille
 deadline. Detours (a move the next move makes pointless) are dropped. Every plan is
 checked by unified-planning's ``PlanValidator`` against the original problem before it
 is returned.
+
+Failures of the planner are results (``PlanResult`` with status ``error``, ``unsupported``,
+...), never exceptions: ``_solve`` is the one place that turns whatever an engine raises
+into an ``error`` result. Everything else lets unexpected exceptions through, since they
+are bugs.
 """
 
 from __future__ import annotations
@@ -21,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 from ddp.planning.detours import without_detours
 from ddp.planning.pddl_files import quiet_environment, read_problem
-from ddp.planning.result import ERROR, SOLVED, TIMEOUT, UNSOLVABLE, UNSUPPORTED, PlanResult
+from ddp.planning.result import PlanResult, PlanStatus
 
 if TYPE_CHECKING:
     import unified_planning.model as up_model
@@ -42,19 +47,21 @@ class UnknownPlanner(ValueError):
 
 
 def list_planners() -> list[str]:
-    """Names of the installed one-shot planners (meta-engines like ``replanner[..]`` left out)."""
+    """Names of the installed one-shot planners (meta-engines like ``replanner[..]`` left out).
+
+    unified-planning's factory holds only the engines whose modules imported (it skips the
+    others itself); ``factory.engine(name)`` is the class, and ``is_oneshot_planner`` a
+    static method of it, so nothing here is expected to fail.
+    """
     from unified_planning.shortcuts import get_environment
 
     quiet_environment()
     factory = get_environment().factory
-    names = []
-    for name in factory.engines:
-        if "[" in name:
-            continue
-        with contextlib.suppress(Exception):  # an engine that fails to load is not available
-            if factory.engine(name).is_oneshot_planner():
-                names.append(name)
-    return names
+    return [
+        name
+        for name in factory.engines
+        if "[" not in name and factory.engine(name).is_oneshot_planner()
+    ]
 
 
 def plan(
@@ -82,12 +89,14 @@ def plan_problem(
     try:
         solved_for, back = _compiled_for(engine, problem)
     except _Unsupported as exc:
-        return PlanResult(UNSUPPORTED, planner, [], time.perf_counter() - start, str(exc))
+        return PlanResult(
+            PlanStatus.UNSUPPORTED, planner, [], time.perf_counter() - start, str(exc)
+        )
     if timeout_s is not None and not _has_own_timeout(engine):
         status, found, message = _solve_in_child(planner, solved_for, timeout_s)
     else:
         status, found, message = _solve(engine, solved_for, timeout_s)
-    if status != SOLVED or found is None:
+    if status != PlanStatus.SOLVED or found is None:
         return PlanResult(status, planner, [], time.perf_counter() - start, message)
     if back is not None:
         found = found.replace_action_instances(back)
@@ -97,10 +106,14 @@ def plan_problem(
     valid, why = (True, "") if found is shorter else _validate(problem, found)
     if not valid:
         return PlanResult(
-            ERROR, planner, [], time.perf_counter() - start, f"plan failed validation: {why}"
+            PlanStatus.ERROR,
+            planner,
+            [],
+            time.perf_counter() - start,
+            f"plan failed validation: {why}",
         )
     actions = [action_to_pddl(a) for a in found.actions]
-    return PlanResult(SOLVED, planner, actions, time.perf_counter() - start, message)
+    return PlanResult(PlanStatus.SOLVED, planner, actions, time.perf_counter() - start, message)
 
 
 def action_to_pddl(action: Any) -> str:
@@ -109,14 +122,39 @@ def action_to_pddl(action: Any) -> str:
     return "(" + " ".join(words) + ")"
 
 
+class PlanTextError(ValueError):
+    """An action in PDDL syntax that is not one of the problem's: not ``(name arg ...)``,
+    an unknown action or object, the wrong number or types of arguments."""
+
+
 def plan_from_pddl(problem: up_model.Problem, actions: list[str]) -> up_plans.SequentialPlan:
-    """The unified-planning plan for actions written ``(go-in-rm roomb doorb)``."""
+    """The unified-planning plan for actions written ``(go-in-rm roomb doorb)``.
+
+    ``PlanTextError`` for an action that does not fit the problem.
+    """
+    from unified_planning.exceptions import UPTypeError
     from unified_planning.plans import ActionInstance, SequentialPlan
 
     steps = []
     for text in actions:
-        name, *args = text.strip().strip("()").split()
-        steps.append(ActionInstance(problem.action(name), [problem.object(a) for a in args]))
+        words = text.strip().removeprefix("(").removesuffix(")").split()
+        if not words:
+            raise PlanTextError(f"not an action: {text!r}")
+        name, *args = words
+        if not problem.has_action(name):
+            raise PlanTextError(f"{text}: no action {name!r} in the problem")
+        action = problem.action(name)
+        if len(args) != len(action.parameters):
+            raise PlanTextError(
+                f"{text}: {name} takes {len(action.parameters)} arguments, not {len(args)}"
+            )
+        unknown = [a for a in args if not problem.has_object(a)]
+        if unknown:
+            raise PlanTextError(f"{text}: no object {unknown[0]!r} in the problem")
+        try:
+            steps.append(ActionInstance(action, [problem.object(a) for a in args]))
+        except UPTypeError as exc:  # an argument of the wrong type
+            raise PlanTextError(f"{text}: {exc}") from None
     return SequentialPlan(steps)
 
 
@@ -124,7 +162,7 @@ def validate(problem: up_model.Problem, actions: list[str]) -> tuple[bool, str]:
     """Check actions in PDDL syntax against a problem; (valid, reason)."""
     try:
         found = plan_from_pddl(problem, actions)
-    except Exception as exc:  # unknown action or object
+    except PlanTextError as exc:
         return False, str(exc)
     return _validate(problem, found)
 
@@ -216,28 +254,28 @@ def _compose(backs: list[Any]) -> Any:
     return back
 
 
-def _status(result: Any) -> tuple[str, str]:
+def _status(result: Any) -> tuple[PlanStatus, str]:
     from unified_planning.engines import PlanGenerationResultStatus as S
 
     status = result.status
     if status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY) and result.plan is not None:
-        return SOLVED, ""
+        return PlanStatus.SOLVED, ""
     if status in (S.UNSOLVABLE_PROVEN, S.UNSOLVABLE_INCOMPLETELY):
-        return UNSOLVABLE, "the planner found no plan (unsolvable)"
+        return PlanStatus.UNSOLVABLE, "the planner found no plan (unsolvable)"
     if status == S.TIMEOUT:
-        return TIMEOUT, "the planner timed out"
+        return PlanStatus.TIMEOUT, "the planner timed out"
     if status == S.UNSUPPORTED_PROBLEM:
-        return UNSUPPORTED, "the planner does not support this problem"
+        return PlanStatus.UNSUPPORTED, "the planner does not support this problem"
     log = " ".join(str(m.message) for m in (result.log_messages or []))[-300:]
-    return ERROR, f"planner failed ({status.name}){': ' + log if log else ''}"
+    return PlanStatus.ERROR, f"planner failed ({status.name}){': ' + log if log else ''}"
 
 
 def _solve(engine: Any, problem: up_model.Problem, timeout_s: float | None) -> tuple:
     try:
         with contextlib.redirect_stdout(io.StringIO()):  # no planner chatter on stdout
             result = engine.solve(problem, timeout=timeout_s)
-    except Exception as exc:  # a planner failure is a result, not a crash
-        return ERROR, None, f"planner failed: {type(exc).__name__}: {exc}"
+    except Exception as exc:  # the engine boundary: a planner failure is a result, not a crash
+        return PlanStatus.ERROR, None, f"planner failed: {type(exc).__name__}: {exc}"
     status, message = _status(result)
     return status, result.plan, message
 
@@ -257,10 +295,10 @@ def _solve_in_child(planner: str, problem: up_model.Problem, timeout_s: float) -
     sender.close()
     try:
         if not receiver.poll(max(timeout_s, 0.0)):
-            return TIMEOUT, None, f"the planner timed out after {timeout_s:g} s"
+            return PlanStatus.TIMEOUT, None, f"the planner timed out after {timeout_s:g} s"
         status, actions, message = receiver.recv()
     except EOFError:
-        return ERROR, None, "the planner process died"
+        return PlanStatus.ERROR, None, "the planner process died"
     finally:
         if child.is_alive():
             child.kill()
@@ -271,17 +309,21 @@ def _solve_in_child(planner: str, problem: up_model.Problem, timeout_s: float) -
 
 
 def _validate(problem: up_model.Problem, found: Any) -> tuple[bool, str]:
+    """(valid, reason). A plan the validator rejects is invalid, and so is one it cannot
+    check: unified-planning reports that (no validator for the problem's kind, a feature it
+    does not simulate) as a ``UPException``. Any other exception is a bug and propagates."""
     from unified_planning.engines import ValidationResultStatus
+    from unified_planning.exceptions import UPException
     from unified_planning.shortcuts import PlanValidator
 
     key = (problem.kind, found.kind)
-    if key not in _validators:
-        validator = PlanValidator(problem_kind=problem.kind, plan_kind=found.kind)
-        validator.skip_checks = True
-        _validators[key] = validator
     try:
+        if key not in _validators:
+            validator = PlanValidator(problem_kind=problem.kind, plan_kind=found.kind)
+            validator.skip_checks = True
+            _validators[key] = validator
         result = _validators[key].validate(problem, found)
-    except Exception as exc:
+    except UPException as exc:
         return False, f"{type(exc).__name__}: {exc}"
     if result.status == ValidationResultStatus.VALID:
         return True, ""

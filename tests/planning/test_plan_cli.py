@@ -123,6 +123,7 @@ def test_as_a_separate_process_stdout_holds_only_the_plan():
         timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip()
     assert all(
         line.startswith("(move ") or line.startswith("(pick ") or line.startswith("(drop ")
         for line in proc.stdout.splitlines()

@@ -3,23 +3,25 @@
 from __future__ import annotations
 
 import pytest
-from cases import IPC, OFFICE_DOMAIN, PYPERPLAN_IPC, ROOT, UNSOLVABLE, office_problem_file
+from cases import DATA, IPC, OFFICE_DOMAIN, PYPERPLAN_IPC, ROOT, UNSOLVABLE, office_problem_file
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.shortcuts import PlanValidator
 
 from ddp.beliefbase.atoms import Atom
+from ddp.domains.office.problems import office_problem
 from ddp.errors import InputError
 from ddp.planning import (
     PlanResult,
     UnknownPlanner,
+    check_pddl,
     list_planners,
-    office_problem,
     plan,
     plan_problem,
     read_problem,
     with_initial_state,
 )
 from ddp.planning.planners import plan_from_pddl
+from ddp.planning.result import PlanStatus
 
 
 def independently_valid(domain, problem_path, actions) -> bool:
@@ -40,7 +42,7 @@ def independently_valid(domain, problem_path, actions) -> bool:
 def test_fast_downward_solves_ipc_domains_with_valid_plans(name):
     domain, problem = IPC[name]
     result = plan(domain, problem)
-    assert result.status == "solved", result.message
+    assert result.status is PlanStatus.SOLVED, result.message
     assert result.planner == "fast-downward"
     assert result.actions and all(a.startswith("(") and a.endswith(")") for a in result.actions)
     assert independently_valid(domain, problem, result.actions)
@@ -83,6 +85,7 @@ def test_unsolvable_is_a_result_not_an_exception():
     result = plan(*UNSOLVABLE)
     assert isinstance(result, PlanResult)
     assert result.status == "unsolvable" and result.actions == []
+    assert result.status is PlanStatus.UNSOLVABLE and not result.solved
 
 
 def test_fast_downward_timeout_is_reported():
@@ -151,10 +154,6 @@ def test_malformed_problem_raises_input_error_with_position(tmp_path):
 
 
 def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
-    from cases import DATA
-
-    from ddp.planning import check_pddl
-
     assert check_pddl(OFFICE_DOMAIN).startswith("ok (PDDL domain office: 5 actions")
     assert "office-5" in check_pddl(office_problem_file(5))
     assert "blocks-4-0" in check_pddl(DATA / "blocks" / "problem.pddl")
@@ -165,8 +164,6 @@ def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
 
 
 def test_check_pddl_takes_the_domain_a_scenario_names_for_the_problem(tmp_path):
-    from ddp.planning import check_pddl
-
     mission = ROOT / "examples" / "mail_delivery"
     assert "mail-delivery-mailroom" in check_pddl(mission / "problem_mailroom.pddl")
     problem = tmp_path / "mission.pddl"
