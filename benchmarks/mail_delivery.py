@@ -26,7 +26,7 @@ def main() -> None:
     parser.add_argument("--fault", action="append", default=[], help="NAME[=VALUE]")
     args = parser.parse_args()
 
-    from ddp.runtime.faults import parse_cli_fault
+    from ddp.domains.office.faults import parse_cli_fault
     from ddp.scenario import run_scenario
 
     faults = dict(parse_cli_fault(f) for f in args.fault)

@@ -2,7 +2,7 @@
 
 For office problems of 5, 20 and 50 rooms: a belief base over the problem's atoms, the
 robot's situation changed (it is in a room, holding a letter), then the timed step the
-executor repeats on every replan: ``belief_base.to_problem(problem)`` + ``plan_problem``
+executor repeats on every replan: ``problem_from_beliefs(belief_base, problem)`` + ``plan_problem``
 (planner call and unified-planning's validation). The domain and problem are parsed once.
 
     python benchmarks/replan.py [--repeat N] [--planner NAME ...]
@@ -15,8 +15,9 @@ import statistics
 import time
 from pathlib import Path
 
-from ddp.beliefbase import BeliefBase, Source
-from ddp.planning import office_problem, plan_problem, read_problem
+from ddp.beliefbase import Source
+from ddp.domains.office.problems import office_problem
+from ddp.planning import belief_base_for, plan_problem, problem_from_beliefs, read_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 OFFICE = ROOT / "domains" / "pddl" / "office"
@@ -24,14 +25,14 @@ OFFICE = ROOT / "domains" / "pddl" / "office"
 
 def measure(rooms: int, planner: str, repeat: int) -> dict[str, float]:
     problem = read_problem(OFFICE / "domain.pddl", OFFICE / "problems" / f"office-{rooms}.pddl")
-    base = BeliefBase.for_problem(problem, [OFFICE / "beliefs.lp"])
+    base = belief_base_for(problem, [OFFICE / "beliefs.lp"])
     letter, (here, _there) = next(iter(office_problem(rooms).letters.items()))
     base.add_hypothesis(f"InRoom({here})", 10.0, Source.chronicle("inroom"))
     base.assert_external(f"Carrying({letter})", 11.0)
     state_s, total_s, lengths = [], [], set()
     for _ in range(repeat):
         start = time.perf_counter()
-        current = base.to_problem(problem)
+        current = problem_from_beliefs(base, problem)
         built = time.perf_counter()
         result = plan_problem(current, planner)
         done = time.perf_counter()

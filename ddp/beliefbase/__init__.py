@@ -3,8 +3,9 @@
 Files follow the data flow: ``atoms`` (names: ``InRoom(roomb)`` ↔ ASP ↔ PDDL) →
 ``records`` (sources, events, history) → ``solver`` (rules files grounded once, beliefs
 as externals) → ``base`` (``BeliefBase``: the policy, queries, ``why``, PDDL state);
-``localization`` asserts ``At(door)`` from a pose, ``query`` parses queries and shell
-lines, ``shell`` answers them, ``runlog`` loads a run directory.
+``query`` parses queries and shell lines, ``shell`` answers them, ``runlog`` loads a run
+directory. Localization (``At(door)`` from a pose) belongs to a domain:
+``ddp.domains.office.localization``.
 """
 
 from __future__ import annotations
@@ -17,9 +18,6 @@ _LAZY = {
     "Explanation": "ddp.beliefbase.base",
     "Event": "ddp.beliefbase.records",
     "Source": "ddp.beliefbase.records",
-    "Door": "ddp.beliefbase.localization",
-    "DoorLocalizer": "ddp.beliefbase.localization",
-    "LocalizationHook": "ddp.beliefbase.localization",
     "Shell": "ddp.beliefbase.shell",
     "load_run": "ddp.beliefbase.runlog",
     "domain_rules": "ddp.beliefbase.solver",
@@ -28,7 +26,6 @@ _LAZY = {
 if TYPE_CHECKING:
     from ddp.beliefbase.atoms import Atom  # noqa: F401
     from ddp.beliefbase.base import BeliefBase, Explanation  # noqa: F401
-    from ddp.beliefbase.localization import Door, DoorLocalizer, LocalizationHook  # noqa: F401
     from ddp.beliefbase.records import Event, Source  # noqa: F401
     from ddp.beliefbase.runlog import load_run  # noqa: F401
     from ddp.beliefbase.shell import Shell  # noqa: F401

@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ddp.beliefbase.atoms import Atom
 from ddp.beliefbase.query import match_query, parse_query
@@ -33,14 +33,12 @@ from ddp.beliefbase.records import (
     REJECTED,
     RETRACTED,
     Belief,
+    BeliefEvent,
     Event,
     History,
     Source,
 )
 from ddp.beliefbase.solver import RuleSolver
-
-if TYPE_CHECKING:
-    import unified_planning.model as up_model
 
 DERIVED_GONE = "its premises no longer hold"
 
@@ -95,17 +93,6 @@ class BeliefBase:
         """Add atoms to the vocabulary at once (one grounding for all of them)."""
         self._solver.declare(Atom.parse(a) for a in atoms)
 
-    @classmethod
-    def for_problem(
-        cls, problem: up_model.Problem, rules: Iterable[str | Path] = (), time_s: float = 0.0
-    ) -> BeliefBase:
-        """A belief base over a planning problem's atoms, seeded with its initial state."""
-        from ddp.planning.state import initial_atoms, problem_vocabulary
-
-        base = cls(rules, problem_vocabulary(problem))
-        base.seed(initial_atoms(problem), time_s, Source("domain", {"problem": problem.name}))
-        return base
-
     def seed(self, atoms: Iterable[Atom | str], time_s: float, source: Source) -> list[Event]:
         """Assert many facts at once (e.g. the problem's static facts), one solve in all."""
         time_s = self._advance(time_s)
@@ -149,7 +136,7 @@ class BeliefBase:
         return self._log(events)
 
     def _decide(
-        self, atom: Atom, time_s: float, source: Source, verb: str, valid_from: float | None
+        self, atom: Atom, time_s: float, source: Source, verb: BeliefEvent, valid_from: float | None
     ) -> list[Event]:
         if atom in self._believed:
             return []
@@ -292,12 +279,6 @@ class BeliefBase:
     def to_pddl_init(self) -> list[str]:
         """The current beliefs as PDDL initial facts, ``(in-room roomb)``, sorted."""
         return sorted(a.to_pddl() for a in self.atoms())
-
-    def to_problem(self, problem: up_model.Problem) -> up_model.Problem:
-        """A copy of ``problem`` whose initial state is the current beliefs."""
-        from ddp.planning.state import with_initial_state
-
-        return with_initial_state(problem, self.atoms())
 
     @property
     def groundings(self) -> int:

@@ -5,19 +5,34 @@ from __future__ import annotations
 import bisect
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from ddp.beliefbase.atoms import Atom
 
-# event names written to facts.jsonl
+class BeliefEvent(StrEnum):
+    """The kinds of belief events written to ``facts.jsonl``."""
+
+    RECOGNIZED = "recognized"
+    """A chronicle occurrence: evidence for a fact, decided next (accepted or rejected)."""
+    ACCEPTED = "accepted"
+    """A hypothesis became a belief (the rules allow it; newer evidence wins)."""
+    REJECTED = "rejected"
+    """A hypothesis or assertion the rules do not allow; nothing changed (with a reason)."""
+    RETRACTED = "retracted"
+    """A belief ended (retracted, superseded, or no longer derivable)."""
+    ASSERTED = "asserted"
+    """A fact from a trusted source (localization, the executor, the domain, the user)."""
+
+
 RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED = (
-    "recognized",
-    "accepted",
-    "rejected",
-    "retracted",
-    "asserted",
+    BeliefEvent.RECOGNIZED,
+    BeliefEvent.ACCEPTED,
+    BeliefEvent.REJECTED,
+    BeliefEvent.RETRACTED,
+    BeliefEvent.ASSERTED,
 )
-EVENTS = (RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED)
+EVENTS = tuple(BeliefEvent)
 
 
 @dataclass(frozen=True)
@@ -134,7 +149,7 @@ class Event:
     """One change of the belief base, a line of ``facts.jsonl``."""
 
     time: float
-    event: str
+    event: BeliefEvent
     fact: str
     source: Source | None = None
     reason: str | None = None
@@ -154,7 +169,7 @@ class Event:
         its details from the object's other keys (``chronicle``, ``points``, ...)."""
         return cls(
             float(data["time"]),
-            str(data["event"]),
+            BeliefEvent(str(data["event"])),
             str(data["fact"]),
             _source_of(data),
             data.get("reason"),

@@ -91,7 +91,7 @@ def shell_core(parts: Any, run_dir: Path) -> Any:
     """A shell on the run's in-memory belief base, or one rebuilt from its facts.jsonl."""
     from ddp.beliefbase.shell import Shell
 
-    delib = parts.loop.state.extras.get("deliberation")
+    delib = parts.deliberation
     if delib is not None:
         state = parts.loop.state
         return Shell(

@@ -24,16 +24,24 @@ def check_chronicles(path: Path) -> str:
 
 def check_arena(path: Path) -> str:
     """An arena file (or a scenario.toml): TOML, schema, robot clear of walls at each start."""
+    if path.name == "scenario.toml":
+        from ddp.scenario import check_scenario
+
+        return check_scenario(path)
     from ddp.sim.arena import check_file
 
     return check_file(path)
 
 
 def check_influence(path: Path) -> str:
-    """An influence matrix: cells, range [-40, 40], known behaviors (and domain actions)."""
+    """An influence matrix: cells, range [-40, 40], the default domain's behaviors (and
+    the actions of a domain.pddl next to it)."""
     from ddp.runtime.influence import check_file
+    from ddp.scenario.config import DEFAULT_DOMAIN, load_domain
+    from ddp.tomlfile import TomlDoc
 
-    return check_file(path)
+    domain = load_domain(DEFAULT_DOMAIN, TomlDoc.parse("", None).table("scenario"))
+    return check_file(path, behaviors=domain.behavior_names())
 
 
 def check_pddl(path: Path) -> str:

@@ -10,25 +10,6 @@ import click
 
 from ddp.cli._live_shell import PauseHook, ShellSession, shell_core
 
-
-def _plot_activations(frame, path: Path, title: str, recognition=None, plan=()) -> None:  # noqa: ANN001
-    """Fig. 3-style plot: the recognizer's (with occurrences and thresholds) if available,
-    with the executor's operators as bands when the run had a plan."""
-    import matplotlib.pyplot as plt
-
-    from ddp.recognizer.plot import plot_activations
-
-    occurrences = recognition.occurrences if recognition is not None else ()
-    chronicles = recognition.chronicles if recognition is not None else None
-    fig = plot_activations(frame, occurrences, path=path, chronicles=chronicles, title=title)
-    if plan:
-        from ddp.runtime.plan_plot import operator_spans, shade_operators
-
-        shade_operators(fig, operator_spans(plan, float(frame["time"][-1])))
-        fig.savefig(path)
-    plt.close(fig)
-
-
 # The examples shipped with the source tree; `ddp run` alone runs the mail-delivery mission,
 # and `ddp run NAME` any example by its folder name.
 EXAMPLES_DIR = Path(__file__).resolve().parents[2] / "examples"
@@ -126,20 +107,23 @@ def run(
 
     from ddp.cli._events import describe_event
     from ddp.errors import InputError
-    from ddp.runtime.faults import parse_cli_fault
-    from ddp.scenario import build, default_run_dir, load_scenario, write_run_json
+    from ddp.executive.executor import GoalStatus
+    from ddp.runtime.loop import RunStatus
+    from ddp.scenario import prepare
+    from ddp.scenario.config import load_scenario
 
     console = Console(stderr=True)
     sc = load_scenario(resolve_scenario(scenario))
-    seed_ = sc.seed if seed is None else seed
-    secs = sc.seconds if seconds is None else seconds
-    run_dir = out if out is not None else default_run_dir(sc, seed_)
+    parse_fault = sc.domain.parse_fault
+    fault_values: dict[str, object] = {}
     for text in faults:
+        if parse_fault is None:
+            raise InputError("--fault", "this scenario's domain has no faults")
         try:
-            name, value = parse_cli_fault(text)
+            name, value = parse_fault(text)
         except ValueError as exc:
             raise InputError("--fault", str(exc)) from None
-        sc.data["faults"] = {**sc.data.get("faults", {}), name: value}
+        fault_values[name] = value
 
     def on_event(event: dict) -> None:
         if as_json:
@@ -148,7 +132,12 @@ def run(
             click.echo(describe_event(event))
 
     skip = ("deliberation", "faults") if no_deliberation else ()
-    parts = build(sc, seed_, run_dir, on_event=on_event, skip_sections=skip)
+    parts = prepare(
+        sc, seed=seed, out=out, faults=fault_values, on_event=on_event, skip_sections=skip
+    )
+    run_dir = parts.run_dir
+    secs = sc.seconds if seconds is None else seconds
+    dt_s = parts.world.dt_s
     sessions: list[ShellSession] = []
 
     def session() -> ShellSession:
@@ -163,40 +152,23 @@ def run(
     show = not quiet and sys.stderr.isatty()
     if show:
         with Progress(
-            TextColumn(f"{sc.name} seed {seed_}"),
+            TextColumn(f"{sc.name} seed {parts.seed}"),
             BarColumn(),
             TextColumn("{task.fields[sim]:.1f} s sim"),
             TimeRemainingColumn(),
             console=console,
             transient=True,
         ) as bar:
-            task = bar.add_task("run", total=round(secs * 40), sim=0.0)
-            result = parts.loop.run(
-                secs, progress=lambda k, n: bar.update(task, completed=k, sim=k / 40)
+            task = bar.add_task("run", total=parts.ticks(secs), sim=0.0)
+            result, meta = parts.run(
+                secs, progress=lambda k, n: bar.update(task, completed=k, sim=k * dt_s)
             )
     else:
-        result = parts.loop.run(secs)
-    meta = write_run_json(parts, seed_, result)
+        result, meta = parts.run(secs)
     if not no_plots:
-        import polars as pl
+        from ddp.scenario.pictures import write_pictures
 
-        from ddp.sim.render import animate, plot_trajectory
-
-        act = pl.read_parquet(run_dir / "activations.parquet")
-        truth = pl.read_parquet(run_dir / "truth.parquet")
-        delib = parts.loop.state.extras.get("deliberation")
-        _plot_activations(
-            act,
-            run_dir / "activations.png",
-            f"{sc.name}, seed {seed_}",
-            parts.recognition,
-            delib.plan_events if delib is not None else (),
-        )
-        plot_trajectory(
-            parts.world.arena, truth, run_dir / "trajectory.png", f"{sc.name}, seed {seed_}"
-        )
-        if gif:
-            animate(parts.world.arena, truth, run_dir / "trajectory.gif")
+        write_pictures(parts, gif=gif)
     if as_json:
         click.echo(json.dumps(meta))
     elif not quiet:
@@ -213,7 +185,7 @@ def run(
         console.print(f"run directory: {run_dir}")
     if open_shell:
         session().run(paused=False)
-    if result.status == "interrupted":
+    if result.status == RunStatus.INTERRUPTED:
         return 130
     goal_status = meta["summary"].get("goal_status")
-    return 0 if goal_status in (None, "reached") else 1
+    return 0 if goal_status in (None, GoalStatus.REACHED) else 1

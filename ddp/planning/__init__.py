@@ -2,8 +2,8 @@
 
 The data flow is in the file list: ``pddl_files`` (read PDDL, errors with positions) →
 ``planners`` (engines by name, timeouts, validation) → ``result`` (``PlanResult``);
-``state`` builds a problem from believed atoms; ``office_problems`` generates the office
-domain's problems.
+``state`` builds a problem from believed atoms (and a belief base from a problem). The
+office domain's problem generator is :mod:`ddp.domains.office.problems`.
 
     from ddp.planning import plan, plan_problem
     result = plan("domains/pddl/office/domain.pddl", "domains/pddl/office/problems/office-5.pddl")
@@ -28,11 +28,11 @@ _LAZY = {
     "with_initial_state": "ddp.planning.state",
     "goal_atoms": "ddp.planning.state",
     "initial_atoms": "ddp.planning.state",
-    "office_problem": "ddp.planning.office_problems",
+    "belief_base_for": "ddp.planning.state",
+    "problem_from_beliefs": "ddp.planning.state",
 }
 
 if TYPE_CHECKING:
-    from ddp.planning.office_problems import office_problem  # noqa: F401
     from ddp.planning.pddl_files import check_pddl, read_domain, read_problem  # noqa: F401
     from ddp.planning.planners import (  # noqa: F401
         DEFAULT_PLANNER,
@@ -43,7 +43,13 @@ if TYPE_CHECKING:
         validate,
     )
     from ddp.planning.result import PlanResult  # noqa: F401
-    from ddp.planning.state import goal_atoms, initial_atoms, with_initial_state  # noqa: F401
+    from ddp.planning.state import (  # noqa: F401
+        belief_base_for,
+        goal_atoms,
+        initial_atoms,
+        problem_from_beliefs,
+        with_initial_state,
+    )
 
 
 def __getattr__(name: str) -> Any:

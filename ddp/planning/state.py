@@ -10,9 +10,12 @@ left out.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ddp.beliefbase.atoms import Atom, camel_to_pddl
+from ddp.beliefbase.base import BeliefBase
+from ddp.beliefbase.records import Source
 
 if TYPE_CHECKING:
     import unified_planning.model as up_model
@@ -97,3 +100,17 @@ def problem_vocabulary(problem: up_model.Problem) -> list[Atom]:
         for args in itertools.product(*domains):
             atoms.add(Atom.from_pddl("(" + " ".join([fluent.name, *args]) + ")"))
     return sorted(atoms)
+
+
+def belief_base_for(
+    problem: up_model.Problem, rules: Iterable[str | Path] = (), time_s: float = 0.0
+) -> BeliefBase:
+    """A belief base over a planning problem's atoms, seeded with its initial state."""
+    base = BeliefBase(rules, problem_vocabulary(problem))
+    base.seed(initial_atoms(problem), time_s, Source("domain", {"problem": problem.name}))
+    return base
+
+
+def problem_from_beliefs(belief_base: BeliefBase, problem: up_model.Problem) -> up_model.Problem:
+    """A copy of ``problem`` whose initial state is the belief base's current beliefs."""
+    return with_initial_state(problem, belief_base.atoms())

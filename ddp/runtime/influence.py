@@ -116,6 +116,10 @@ class InfluenceMatrix:
             raise InputError(p, "empty influence matrix: no header line 'behavior OP ...'", 1, 1)
         return cls(tuple(header), rows, p)
 
+    def has(self, schema: str) -> bool:
+        """Whether operator ``schema`` has a column (names compare case-insensitively)."""
+        return schema.lower() in (o.lower() for o in self.operators)
+
     def column(self, schema: str, behaviors: Sequence[str]) -> np.ndarray:
         """The influence of operator ``schema`` on each of ``behaviors`` (0 if not listed)."""
         lowered = [o.lower() for o in self.operators]
@@ -132,13 +136,11 @@ def domain_actions(domain: Path) -> list[str]:
     return re.findall(r"\(:action\s+([^\s()]+)", text, flags=re.IGNORECASE)
 
 
-def check_file(path: str | Path) -> str:
-    """``ddp check``: an influence matrix, against the office behaviors and, if a
-    ``domain.pddl`` lies next to it, that domain's actions."""
-    from ddp.runtime.office_behaviors import INVENTORY
-
+def check_file(path: str | Path, behaviors: Iterable[str] | None = None) -> str:
+    """``ddp check``: an influence matrix, against ``behaviors`` (a domain's inventory) and,
+    if a ``domain.pddl`` lies next to it, that domain's actions."""
     p = Path(path)
     domain = p.with_name("domain.pddl")
     operators = domain_actions(domain) if domain.exists() else None
-    matrix = InfluenceMatrix.load(p, behaviors=[c.__name__ for c in INVENTORY], operators=operators)
+    matrix = InfluenceMatrix.load(p, behaviors=behaviors, operators=operators)
     return f"influence matrix: {len(matrix.rows)} behaviors x {len(matrix.operators)} operators"

@@ -9,50 +9,34 @@ engine's influence (``state.engine.set_influence``), emit events to ``facts.json
 
 from __future__ import annotations
 
-import json
 import signal
 import threading
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from enum import StrEnum
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
 from ddp.runtime.engine import Engine
+from ddp.runtime.events import EventLog
 from ddp.runtime.recorder import Recorder
 from ddp.sim.world import Pose, Readings, Truth, World
+
+__all__ = ["ClosedLoop", "EventLog", "Hook", "LoopResult", "LoopState", "RunStatus"]
 
 
 class Hook(Protocol):
     """Called every tick after the world and the engine have advanced.
 
     Optional methods: ``on_start(state)`` before the first tick and ``on_finish(state)``
-    after the last (also after an interruption).
+    after the last (also after an interruption); ``summary(state) -> dict`` and
+    ``run_meta(state) -> dict`` add keys to run.json's summary and top level.
     """
 
     def on_tick(self, tick: int, time_s: float, state: LoopState) -> None: ...
-
-
-class EventLog:
-    """``facts.jsonl``: one JSON object a line, written and flushed as events happen."""
-
-    def __init__(self, path: Path | None) -> None:
-        self.path = path
-        self._f = open(path, "w", encoding="utf-8") if path is not None else None  # noqa: SIM115
-        self.events: list[dict] = []
-
-    def write(self, event: dict) -> None:
-        self.events.append(event)
-        if self._f is not None:
-            self._f.write(json.dumps(event, sort_keys=False) + "\n")
-            self._f.flush()
-
-    def close(self) -> None:
-        if self._f is not None:
-            self._f.close()
-            self._f = None
 
 
 @dataclass
@@ -70,7 +54,6 @@ class LoopState:
     readings: Readings | None = None
     stop_reason: str | None = None
     on_event: Callable[[dict], None] | None = None
-    extras: dict[str, Any] = field(default_factory=dict)
 
     @property
     def activations(self) -> np.ndarray:
@@ -95,17 +78,28 @@ class LoopState:
             self.on_event(event)
 
 
+class RunStatus(StrEnum):
+    """How a run ended (``run.json``'s ``status``)."""
+
+    COMPLETED = "completed"
+    """It ran for the requested simulated time."""
+    STOPPED = "stopped"
+    """A hook asked to stop (e.g. the goal was reached or found unreachable)."""
+    INTERRUPTED = "interrupted"
+    """Ctrl-C or SIGTERM: ended cleanly after the current tick."""
+
+
 @dataclass(frozen=True)
 class LoopResult:
     ticks: int
     time_s: float
-    status: str  # "completed", "stopped" (a hook asked), "interrupted"
+    status: RunStatus
     stop_reason: str | None
     timings_s: dict[str, float]
 
 
 PHASES = ("physics", "laser", "engine", "recording", "hooks")
-INTERRUPTED = "interrupted"
+INTERRUPTED = "interrupted"  # the stop reason of an interruption
 
 
 @contextmanager
@@ -156,7 +150,7 @@ class ClosedLoop:
     def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> LoopResult:
         """Run for ``seconds`` of simulated time (or until a hook requests a stop).
 
-        Ctrl-C ends the run cleanly (status "interrupted"); any other error closes the
+        Ctrl-C ends the run cleanly (status ``RunStatus.INTERRUPTED``); any other error closes the
         world (see ``World.close``) and propagates, after hooks and recorder are finished.
         """
         with _graceful_interrupts(self.state):
@@ -179,7 +173,7 @@ class ClosedLoop:
             start = getattr(hook, "on_start", None)
             if start is not None:
                 start(st)
-        status = "completed"
+        status = RunStatus.COMPLETED
         tick = 0
         hooks = [h.on_tick for h in self.hooks]
         try:
@@ -220,10 +214,14 @@ class ClosedLoop:
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if st.stop_reason is not None:
-                    status = "interrupted" if st.stop_reason == INTERRUPTED else "stopped"
+                    status = (
+                        RunStatus.INTERRUPTED
+                        if st.stop_reason == INTERRUPTED
+                        else RunStatus.STOPPED
+                    )
                     break
         except KeyboardInterrupt:
-            status = "interrupted"
+            status = RunStatus.INTERRUPTED
             st.stop_reason = st.stop_reason or "interrupted"
         finally:
             for hook in self.hooks:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ddp.sim.world import Command
+from ddp.command import Command
 
 STOP_EPSILON = 1e-3
 

@@ -9,13 +9,15 @@ from typing import Any
 
 import numpy as np
 
+from ddp.beliefbase.records import BeliefEvent
+
 
 def occurrence_event(occ: Any) -> dict:
     """A facts.jsonl line for an occurrence (contract: time, event, fact, chronicle, points)."""
     data = occ.to_json(online=True) if hasattr(occ, "to_json") else {}
     event = {
         "time": float(occ.time),
-        "event": "recognized",
+        "event": BeliefEvent.RECOGNIZED,
         "fact": occ.fact_atom() if hasattr(occ, "fact_atom") else occ.fact,
         "chronicle": occ.chronicle,
         "points": dict(occ.points),

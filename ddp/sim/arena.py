@@ -40,18 +40,13 @@ from __future__ import annotations
 
 import math
 import re
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ddp.errors import InputError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from ddp.tomlfile import Locator, read_toml_text
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
 Point = tuple[float, float]
@@ -175,53 +170,10 @@ def point_in_polygon(x: float, y: float, polygon: Sequence[Point]) -> bool:
     return inside
 
 
-def toml_error(exc: Exception, text: str, path: Path | None) -> InputError:
-    """An InputError at the line and column of a tomllib decode error."""
-    line = getattr(exc, "lineno", None)
-    col = getattr(exc, "colno", None)
-    message = getattr(exc, "msg", None) or str(exc)
-    m = re.search(r"\s*\(at line (\d+), column (\d+)\)$", message)
-    if m:
-        line, col = line or int(m.group(1)), col or int(m.group(2))
-        message = message[: m.start()]
-    elif message.endswith("(at end of document)"):
-        line, col = line or max(1, len(text.splitlines())), col or 1
-        message = message[: -len("(at end of document)")].rstrip()
-    return InputError(path, f"malformed TOML: {message}", line or 1, col or 1)
-
-
-class _Locator:
-    """Finds the line of a table or key in TOML text (tomllib keeps no positions)."""
-
-    def __init__(self, text: str) -> None:
-        self.lines = text.splitlines()
-
-    def table(self, name: str, index: int | None = None) -> int:
-        pattern = re.compile(rf"^\s*\[\[?\s*{re.escape(name)}\s*\]\]?")
-        hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
-        if not hits:
-            return 1
-        if index is None:
-            return hits[0]
-        return hits[min(index, len(hits) - 1)]
-
-    def key(self, table: str, index: int | None, key: str) -> tuple[int, int]:
-        start = self.table(table, index)
-        pattern = re.compile(rf"^(\s*){re.escape(key)}\s*=")
-        for i in range(start, len(self.lines)):
-            line = self.lines[i]
-            if i + 1 > start and re.match(r"^\s*\[", line):
-                break
-            m = pattern.match(line)
-            if m:
-                return i + 1, len(m.group(1)) + 1
-        return start, 1
-
-
 class _Parser:
     def __init__(self, path: Path | None, text: str) -> None:
         self.path = path
-        self.loc = _Locator(text)
+        self.loc = Locator(text)
 
     def fail(self, table: str, index: int | None, key: str | None, message: str) -> InputError:
         if key is None:
@@ -300,10 +252,7 @@ _KNOWN = {
 def parse_arena(text: str, path: str | Path | None = None) -> Arena:
     """Parse arena TOML text; raise InputError at the offending line."""
     p = Path(path) if path is not None else None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise toml_error(exc, text, p) from None
+    data = read_toml_text(text, p)
     ps = _Parser(p, text)
     for key in data:
         if key not in _KNOWN:
@@ -419,19 +368,10 @@ def load_arena(path: str | Path) -> Arena:
 
 
 def check_file(path: str | Path) -> str:
-    """``ddp check``: an arena (or a scenario.toml with its arena and start pose)."""
-    p = Path(path)
-    if p.name == "scenario.toml":
-        from ddp.scenario import load_scenario
-        from ddp.sim.world import World
-
-        scenario = load_scenario(p)
-        arena = load_arena(scenario.arena_file)
-        World(arena, start=scenario.start)  # the robot must fit at its start pose
-        return f"scenario '{scenario.name}', arena '{arena.name}'"
+    """``ddp check``: an arena file, with the robot clear of walls at every start pose."""
     from ddp.sim.world import World
 
-    arena = load_arena(p)
+    arena = load_arena(path)
     for start in arena.starts:
         World(arena, start=start)
     return (

@@ -9,18 +9,16 @@ side sensors and the four bumpers; ``truth()`` is the ground truth of the tick.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 import pymunk
 
+from ddp.command import DT_S, Command
 from ddp.errors import InputError
 from ddp.sim.arena import Arena, Start, Wall
 from ddp.sim.raycast import RayCaster
 from ddp.sim.robot import Noise, RobotSpec
-
-DT_S = 1.0 / 40.0
 
 
 class Pose(NamedTuple):
@@ -51,12 +49,6 @@ class Readings(NamedTuple):
     laser_fresh: bool = True  # a new laser scan this tick
 
 
-@dataclass(frozen=True)
-class Command:
-    """Velocity command: forward speed (m/s) and turn rate (rad/s, counter-clockwise)."""
-
-    v_m_s: float
-    omega_rad_s: float
 
 
 def wrap_angle(a: float) -> float:

@@ -9,19 +9,21 @@ from pathlib import Path
 import pytest
 from conftest import OFFICE_RULES, ROOT
 
-from ddp.beliefbase import BeliefBase, Door, LocalizationHook
+import ddp
+from ddp.beliefbase import BeliefBase
+from ddp.domains.office.localization import Door, OfficeLocalization
+from ddp.executive.localization import LocalizationHook
+from ddp.scenario import load_scenario
+from ddp.sim.arena import load_arena
 
 
 @pytest.mark.scenario
 def test_example1_run_localization_and_shell(tmp_path):
-    ddp = pytest.importorskip("ddp")
-    arena_mod = pytest.importorskip("ddp.sim.arena")
-    scenario_mod = pytest.importorskip("ddp.scenario")
     example = ROOT / "examples" / "example1"
-    scenario = scenario_mod.load_scenario(example)
-    doors = [Door.from_arena(d) for d in arena_mod.load_arena(scenario.arena_file).doors]
+    scenario = load_scenario(example)
+    doors = [Door.from_arena(d) for d in load_arena(scenario.arena_file).doors]
     base = BeliefBase([OFFICE_RULES])
-    hook = LocalizationHook(base, doors, seed_doors=True)
+    hook = LocalizationHook(base, OfficeLocalization(doors, corridor=None), seed_static=True)
     run = ddp.run_scenario(example, seed=3, seconds=30, out=tmp_path / "run", hooks=[hook])
     at_door = [e for e in hook.events if e.fact == "At(doora)"]
     assert [e.event for e in at_door] == ["asserted", "retracted"]

@@ -7,6 +7,7 @@ from conftest import OFFICE_RULES, chronicle
 
 from ddp.beliefbase import Atom, BeliefBase, Source
 from ddp.errors import InputError
+from ddp.planning import belief_base_for, problem_from_beliefs
 
 
 def kinds(events):
@@ -162,16 +163,17 @@ def test_domain_rules_file_sits_next_to_the_domain():
     assert domain_rules(OFFICE_RULES.parent / "problems" / "office-2.pddl") == []
 
 
-def test_for_problem_declares_the_problem_and_seeds_its_initial_state():
-    planning = pytest.importorskip("ddp.planning")
+def test_belief_base_for_a_problem_declares_it_and_seeds_its_initial_state():
+    from ddp import planning
+
     folder = OFFICE_RULES.parent
     problem = planning.read_problem(folder / "domain.pddl", folder / "problems" / "office-5.pddl")
-    base = BeliefBase.for_problem(problem, [OFFICE_RULES])
+    base = belief_base_for(problem, [OFFICE_RULES])
     grounded = base.groundings
     assert base.holds("InCorridor") and base.holds("DoorOf(doorc, roomc)")
     base.add_hypothesis("InRoom(roomc)", 3.0, chronicle())
     base.assert_external("Carrying(letter1)", 4.0)
     assert base.groundings == grounded  # every atom was declared up front
-    current = base.to_problem(problem)
+    current = problem_from_beliefs(base, problem)
     result = planning.plan_problem(current)
     assert result.solved and result.actions[0] == "(leave-rm roomc)"

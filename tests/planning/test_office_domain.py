@@ -5,8 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from cases import OFFICE, OFFICE_DOMAIN, office_problem_file
+from unified_planning.shortcuts import SequentialSimulator
 
-from ddp.planning import office_problem, read_domain, read_problem
+from ddp.domains.office.problems import office_problem
+from ddp.planning import plan, read_domain, read_problem
+from ddp.planning.detours import self_overwriting, without_detours
+from ddp.planning.planners import plan_from_pddl
+from ddp.runtime.influence import InfluenceMatrix
 
 BEHAVIORS = [
     "CloseToDoor",
@@ -53,8 +58,6 @@ def test_domain_has_the_operators_and_predicates():
 
 @pytest.mark.parametrize("rooms", [5, 20])
 def test_plans_go_into_a_room_through_its_own_door(rooms):
-    from ddp.planning import plan
-
     generated = office_problem(rooms)
     door_of = dict(zip(generated.rooms, generated.doors, strict=True))
     actions = plan(OFFICE_DOMAIN, office_problem_file(rooms)).actions
@@ -66,8 +69,6 @@ def test_plans_go_into_a_room_through_its_own_door(rooms):
 def test_a_blocked_door_rules_its_room_out(tmp_path):
     """Blocking the door of a room a letter must reach makes the problem unsolvable;
     blocking the door of a room no letter involves changes nothing."""
-    from ddp.planning import plan
-
     free = office_problem(5)
     door_of = dict(zip(free.rooms, free.doors, strict=True))
     involved = {room for trip in free.letters.values() for room in trip}
@@ -85,13 +86,10 @@ def test_a_blocked_door_rules_its_room_out(tmp_path):
 
 def test_plans_are_close_to_one_door_at_a_time():
     """After every go-to-door only its room is close-to (the universal effect)."""
-    from unified_planning.shortcuts import SequentialSimulator
-
-    from ddp.planning import plan
-    from ddp.planning.planners import plan_from_pddl
-
     problem = read_problem(OFFICE_DOMAIN, office_problem_file(5))
     result = plan(OFFICE_DOMAIN, office_problem_file(5))
+    assert result.solved, result.message
+    went = 0
     close_to = problem.fluent("close-to")
     rooms = list(problem.objects(problem.user_type("room")))
     with SequentialSimulator(problem) as simulator:
@@ -100,12 +98,13 @@ def test_plans_are_close_to_one_door_at_a_time():
             state = simulator.apply(state, step)
             near = [r for r in rooms if state.get_value(close_to(r)).is_true()]
             assert len(near) <= 1, (step, near)
+            went += step.action.name == "go-to-door"
+    assert went >= 2
 
 
 def test_influence_matrix_loads_and_has_table_2():
-    influence = pytest.importorskip("ddp.runtime.influence")
     domain = read_domain(OFFICE_DOMAIN)
-    matrix = influence.InfluenceMatrix.load(
+    matrix = InfluenceMatrix.load(
         OFFICE / "influence.txt", behaviors=BEHAVIORS, operators=[a.name for a in domain.actions]
     )
     assert set(matrix.operators) == {a.name for a in domain.actions}
@@ -136,17 +135,14 @@ def test_generator_is_deterministic_and_seeded():
 
 
 def test_only_go_to_door_is_self_overwriting():
-    from ddp.planning.detours import self_overwriting
-
     domain = read_domain(OFFICE_DOMAIN)
     assert {a.name for a in domain.actions if self_overwriting(a)} == {"go-to-door"}
 
 
 @pytest.mark.parametrize("rooms", [5, 20])
 def test_plans_have_no_detours_between_doors(rooms):
-    from ddp.planning import plan
-
     actions = plan(OFFICE_DOMAIN, office_problem_file(rooms)).actions
+    assert actions
     schemas = [a.split()[0] for a in actions]
     assert all(not (a == b == "(go-to-door") for a, b in zip(schemas, schemas[1:], strict=False)), (
         actions
@@ -154,9 +150,6 @@ def test_plans_have_no_detours_between_doors(rooms):
 
 
 def test_detour_is_dropped_and_the_rest_kept():
-    from ddp.planning.detours import without_detours
-    from ddp.planning.planners import plan_from_pddl
-
     problem = read_problem(OFFICE_DOMAIN, office_problem_file(2))
     steps = ["(go-to-door roomb)", "(go-to-door rooma)", "(go-in-rm rooma doora)"]
     shorter = without_detours(plan_from_pddl(problem, steps))

@@ -5,7 +5,7 @@ import pytest
 
 from ddp.runtime.behavior import BehaviorDefinitionError, HighLevelBehavior, LowLevelBehavior
 from ddp.runtime.engine import Engine
-from ddp.runtime.office_behaviors import INVENTORY, office_behaviors
+from ddp.domains.office.behaviors import INVENTORY, office_behaviors
 
 
 class Go(LowLevelBehavior):

@@ -5,7 +5,7 @@ import pytest
 
 from ddp.errors import InputError
 from ddp.runtime.influence import InfluenceMatrix
-from ddp.runtime.office_behaviors import office_behaviors
+from ddp.domains.office.behaviors import office_behaviors
 
 NAMES = [b.name for b in office_behaviors()]
 GOOD = """# rows: behaviors; columns: operator schemas

@@ -85,10 +85,10 @@ def test_behavior_inventory_breaking_level_rules(scenario, capsys):
     )
     sc = scenario / "scenario.toml"
     text = sc.read_text()
-    text = text.replace('module = "ddp.runtime.office_behaviors"', 'module = "mybehaviors.py"')
+    text = text.replace('module = "ddp.domains.office.behaviors"', 'module = "mybehaviors.py"')
     text = text.replace('factory = "office_behaviors"', 'factory = "make"')
     text = text.replace(
-        'perception = "ddp.runtime.office_percepts:OfficePerception"', 'perception = ""'
+        'perception = "ddp.domains.office.percepts:OfficePerception"', 'perception = ""'
     )
     text = text.replace('chronicles = ["inroom.chr"]', "chronicles = []")
     sc.write_text(text)

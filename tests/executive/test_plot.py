@@ -1,6 +1,6 @@
 """Operator bands for the activation plot, from plan.jsonl events."""
 
-from ddp.runtime.plan_plot import Span, operator_spans
+from ddp.executive.plot import Span, operator_spans
 
 
 def test_spans_follow_the_operator_events() -> None:

@@ -7,7 +7,7 @@ in ``blocked`` start out impassable (``(blocked doorX)``: ``go-in-rm`` cannot us
 Placement is drawn from a seeded ``numpy.random.Generator``, so a size and a seed fix the
 problem.
 
-``python -m ddp.planning.office_problems [DIR]`` writes ``office-{2,5,20,50}.pddl``.
+``python -m ddp.domains.office.problems [DIR]`` writes ``office-{2,5,20,50}.pddl``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-DOMAIN_DIR = Path(__file__).resolve().parents[2] / "domains" / "pddl" / "office"
+DOMAIN_DIR = Path(__file__).resolve().parents[3] / "domains" / "pddl" / "office"
 STANDARD_SIZES = (2, 5, 20, 50)
 
 

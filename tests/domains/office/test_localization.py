@@ -1,11 +1,16 @@
-"""At(door) from a pose estimate, with hysteresis."""
+"""At(door) from a pose estimate, with hysteresis; applied to a belief base by a hook."""
 
 from __future__ import annotations
 
-import pytest
-from conftest import OFFICE_RULES
+from pathlib import Path
 
-from ddp.beliefbase import BeliefBase, Door, DoorLocalizer, LocalizationHook, Source
+import pytest
+
+from ddp.beliefbase import BeliefBase, Source
+from ddp.domains.office.localization import Door, DoorLocalizer, OfficeLocalization
+from ddp.executive.localization import LocalizationHook
+
+OFFICE_RULES = Path(__file__).resolve().parents[3] / "domains" / "pddl" / "office" / "beliefs.lp"
 
 DOORS = [Door("doora", "rooma", 0.0, 0.0), Door("doorb", "roomb", 3.0, 0.0)]
 
@@ -35,19 +40,23 @@ def test_bad_radii():
         DoorLocalizer(DOORS, enter_radius_m=1.0, exit_radius_m=0.5)
 
 
-class _State:
+class _LoopState:
     def __init__(self, pose):
         self.odometry_pose = pose
+        self.emitted = []
+
+    def emit(self, event):
+        self.emitted.append(event)
 
 
 def test_hook_updates_the_belief_base_from_the_odometry_pose():
     base = BeliefBase([OFFICE_RULES])
-    hook = LocalizationHook(base, DOORS, 0.5, 0.8)
-    base.seed(hook.localizer.door_facts(), 0.0, Source("domain"))
-    seen = []
-    hook.on_events = seen.extend
+    localization = OfficeLocalization(DOORS, (0.5, 0.8), corridor=None)
+    hook = LocalizationHook(base, localization)
+    base.seed(localization.static_facts(), 0.0, Source("domain"))
     for tick, x in enumerate([2.0, 2.6, 2.9, 3.0, 3.5, 4.0]):
-        hook.on_tick(tick, tick / 40, _State((x, 0.0, 0.0)))
+        hook.on_tick(tick, tick / 40, _LoopState((x, 0.0, 0.0)))
+    seen = hook.events
     facts = [(e.event, e.fact) for e in seen]
     assert facts == [
         ("asserted", "At(doorb)"),
@@ -59,18 +68,10 @@ def test_hook_updates_the_belief_base_from_the_odometry_pose():
     assert seen[0].time == pytest.approx(1 / 40)  # x = 2.6 is 0.4 m from doorb
 
 
-class _LoopState(_State):
-    def __init__(self, pose):
-        super().__init__(pose)
-        self.emitted = []
-
-    def emit(self, event):
-        self.emitted.append(event)
-
-
 def test_hook_emits_to_the_loop_and_seeds_the_doors():
     base = BeliefBase([OFFICE_RULES])
-    hook = LocalizationHook(base, DOORS, 0.5, 0.8, seed_doors=True)
+    localization = OfficeLocalization(DOORS, (0.5, 0.8), corridor=None)
+    hook = LocalizationHook(base, localization, seed_static=True)
     state = _LoopState((0.2, 0.0, 0.0))
     hook.on_start(state)
     hook.on_tick(1, 0.025, state)

@@ -3,13 +3,13 @@
 HLBs: CloseToDoor, InCorridor, TimeOut. LLBs: TurnToDoor, GoThruDoor, FollowRightWall,
 FollowLeftWall, AvoidColl, Wander. Targets are (RobotDirection, RobotVelocity): a
 direction in rad relative to the heading (positive = left) and a speed in m/s. Percepts
-come from :class:`ddp.runtime.office_percepts.OfficePerception`.
+come from :class:`ddp.domains.office.percepts.OfficePerception`.
 """
 
 from __future__ import annotations
 
 from ddp.runtime.behavior import Behavior, HighLevelBehavior, LowLevelBehavior
-from ddp.runtime.office_percepts import OfficePercepts as P
+from ddp.domains.office.percepts import OfficePercepts as P
 
 MEDIUM_SPEED = 0.3
 WALL_SPEED = 0.35

@@ -28,17 +28,62 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from enum import StrEnum
+from typing import Protocol
 
 import numpy as np
 
 from ddp.beliefbase.atoms import Atom
-from ddp.runtime.operators import GroundOperator, project
+from ddp.beliefbase.records import Source
+from ddp.executive.operators import GroundOperator, project
+from ddp.planning.result import PlanStatus
 
-PLAN, OPERATOR, SKIP, DONE, REPLAN = "plan", "operator", "skip", "done", "replan"
-GOAL_REACHED, GOAL_UNREACHABLE = "goal_reached", "goal_unreachable"
 
-DEFAULT_TIMEOUTS_S = {"go-to-door": 90.0, "go-in-rm": 45.0, "leave-rm": 60.0}
+class PlanEvent(StrEnum):
+    """The kinds of ``plan.jsonl`` events, one per executor decision."""
+
+    PLAN = "plan"
+    """A planner call and its result (status, plan, wall seconds)."""
+    OPERATOR = "operator"
+    """An operator became current; its influence column goes to the engine."""
+    SKIP = "skip"
+    """A plan step was not needed any more (its effects hold, or a later step runs)."""
+    DONE = "done"
+    """The current operator finished: its effects hold in the belief base."""
+    REPLAN = "replan"
+    """The plan was dropped (time-out, serious change, new goal); a plan event follows."""
+    GOAL_REACHED = "goal_reached"
+    """Every goal atom is believed."""
+    GOAL_UNREACHABLE = "goal_unreachable"
+    """No plan reaches the goal from the beliefs, or the replanning budget ran out."""
+
+
+class GoalStatus(StrEnum):
+    """Where the executor stands with its goals (``run.json``'s ``goal_status``)."""
+
+    IDLE = "idle"
+    """Not started yet."""
+    RUNNING = "running"
+    """A plan is being executed."""
+    REACHED = "reached"
+    """The goals are believed to hold."""
+    UNREACHABLE = "unreachable"
+    """The executor gave up: no plan, or too many replans."""
+    NOT_REACHED = "not reached"
+    """The run ended while the executor was still working on the goals."""
+
+
+FINAL_GOAL_STATUSES = frozenset({GoalStatus.REACHED, GoalStatus.UNREACHABLE})
+
+PLAN, OPERATOR, SKIP, DONE, REPLAN = (
+    PlanEvent.PLAN,
+    PlanEvent.OPERATOR,
+    PlanEvent.SKIP,
+    PlanEvent.DONE,
+    PlanEvent.REPLAN,
+)
+GOAL_REACHED, GOAL_UNREACHABLE = PlanEvent.GOAL_REACHED, PlanEvent.GOAL_UNREACHABLE
+
 DEFAULT_TIMEOUT_S = 30.0
 
 
@@ -46,7 +91,7 @@ DEFAULT_TIMEOUT_S = 30.0
 class Planned:
     """What a planner call returned: ``actions`` as ground operators when solved."""
 
-    status: str
+    status: PlanStatus
     steps: list[GroundOperator]
     planner: str
     seconds: float
@@ -54,7 +99,7 @@ class Planned:
 
     @property
     def solved(self) -> bool:
-        return self.status == "solved"
+        return self.status == PlanStatus.SOLVED
 
 
 class Beliefs(Protocol):
@@ -62,7 +107,7 @@ class Beliefs(Protocol):
 
     def atoms(self) -> list[Atom]: ...
 
-    def assert_external(self, atom: Atom, time_s: float, source: Any = None) -> list: ...
+    def assert_external(self, atom: Atom, time_s: float, source: Source | None = None) -> list: ...
 
     def retract(self, atom: Atom, time_s: float, reason: str = "retracted") -> list: ...
 
@@ -72,7 +117,8 @@ PlanFn = Callable[[set[Atom], list[Atom]], Planned]
 
 @dataclass
 class ExecutorConfig:
-    timeouts_s: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_TIMEOUTS_S))
+    # per operator schema; the domain supplies defaults (see ddp.scenario.domain.Domain)
+    timeouts_s: Mapping[str, float] = field(default_factory=dict)
     default_timeout_s: float = DEFAULT_TIMEOUT_S
     # when an operator of a schema fails (time-out, went elsewhere), believe these atoms
     # (``?name`` = the operator's parameter of that name), e.g. ``Blocked(?d)``
@@ -114,7 +160,7 @@ class Executor:
         self.index = 0  # first step not yet finished or skipped
         self.current: int | None = None
         self.since_s = 0.0
-        self.status = "idle"  # idle | running | reached | unreachable
+        self.status = GoalStatus.IDLE
         self.reason = ""
         self.replans = 0
         self.plan_seconds: list[float] = []
@@ -135,14 +181,14 @@ class Executor:
         if atom not in self.goals:
             self.goals.append(atom)
         self._pending.append(f"new goal {atom}")
-        if self.status in ("reached", "unreachable"):
-            self.status = "running"
+        if self.status in FINAL_GOAL_STATUSES:
+            self.status = GoalStatus.RUNNING
         self._dirty = True
 
     # -- the step ------------------------------------------------------------------------
     def step(self, time_s: float) -> None:
         """Called every tick: cheap unless the beliefs changed or a time-out fired."""
-        if self.status in ("reached", "unreachable"):
+        if self.status in FINAL_GOAL_STATUSES:
             return
         if self.current is not None and not self._dirty and not self._pending:
             op = self.steps[self.current]
@@ -170,7 +216,7 @@ class Executor:
             for k in range(self.index, len(self.steps)):  # opportunism: the rest is not needed
                 self._skip(time_s, self.steps[k], believed, None)
             self.index = len(self.steps)
-            self.status = "reached"
+            self.status = GoalStatus.REACHED
             self.reason = "goal holds: " + ", ".join(map(str, self.goals))
             self.log({"time": time_s, "event": GOAL_REACHED, "reason": self.reason})
             return False
@@ -273,8 +319,6 @@ class Executor:
 
     def _carry_out(self, op: GroundOperator, time_s: float) -> None:
         """A symbolic operator: believe its effects (the executor is their source)."""
-        from ddp.beliefbase.records import Source
-
         source = Source("executor", {"operator": op.name})
         self._asserting = True
         try:
@@ -329,8 +373,6 @@ class Executor:
         templates = self.config.failure_beliefs.get(op.schema, ())
         if not templates:
             return
-        from ddp.beliefbase.records import Source
-
         names = list(self.parameters(op.schema)) if self.parameters else []
         binding = {f"?{n}": a for n, a in zip(names, op.args, strict=False)}
         source = Source("executor", {"operator": op.name, "why": "the operator failed"})
@@ -372,13 +414,13 @@ class Executor:
                 why += " (believing " + ", ".join(map(str, self.failures)) + ")"
             return self._unreachable(time_s, why)
         self.steps, self.index, self.current = list(result.steps), 0, None
-        self.status = "running"
+        self.status = GoalStatus.RUNNING
         return True
 
     def _unreachable(self, time_s: float, reason: str) -> bool:
         self.steps, self.index, self.current = [], 0, None
         self.set_influence(None)
-        self.status = "unreachable"
+        self.status = GoalStatus.UNREACHABLE
         self.reason = reason
         self.log({"time": time_s, "event": GOAL_UNREACHABLE, "reason": reason})
         return False

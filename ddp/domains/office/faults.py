@@ -20,7 +20,12 @@ import math
 from dataclasses import replace
 from typing import Any
 
+from ddp.beliefbase.atoms import Atom
+from ddp.beliefbase.records import Source
 from ddp.errors import InputError
+from ddp.executive.deliberation import Deliberation
+from ddp.planning import goal_atoms, initial_atoms, read_problem
+from ddp.sim.arena import Obstacle
 
 FAULTS = ("door_closed", "door_blocked", "odometry_drift", "new_goal", "assert_fact")
 DEFAULT_DRIFT = 3.0
@@ -56,9 +61,6 @@ def parse_cli_fault(text: str) -> tuple[str, Any]:
 
 def goal_doors(scenario: Any) -> list[str]:
     """The doors of the rooms the mission's goal is about (``Delivered(l)`` → l's destination)."""
-    from ddp.beliefbase.atoms import Atom
-    from ddp.planning import goal_atoms, initial_atoms, read_problem
-
     delib = scenario.section("deliberation") or {}
     if "domain" not in delib or "problem" not in delib:
         return []
@@ -79,8 +81,6 @@ def goal_doors(scenario: Any) -> list[str]:
 
 def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
     """Apply the faults that change the arena or the robot before the world is built."""
-    from ddp.sim.arena import Obstacle
-
     data = faults_of(scenario)
     for key in ("door_closed", "door_blocked"):
         if key not in data or data[key] is False:
@@ -139,23 +139,29 @@ def _timed(scenario: Any, key: str, field: str) -> tuple[float, str] | None:
 
 
 class TimedFaults:
-    """A hook: at the given simulated times, add a goal or assert a fact from outside."""
+    """A hook: at the given simulated times, add a goal or assert a fact from outside
+    (through the deliberation hook; without deliberation there is nobody to tell)."""
 
-    def __init__(self, new_goal: tuple[float, str] | None, fact: tuple[float, str] | None) -> None:
+    def __init__(
+        self,
+        new_goal: tuple[float, str] | None,
+        fact: tuple[float, str] | None,
+        deliberation: Deliberation | None,
+    ) -> None:
         self.new_goal = new_goal
         self.fact = fact
+        self.deliberation = deliberation
 
     def on_start(self, state: Any) -> None:
         # the run must not stop at the goal before the last timed event has happened
         times = [event[0] for event in (self.new_goal, self.fact) if event is not None]
-        state.extras["hold_until_s"] = max(times, default=0.0)
+        if self.deliberation is not None:
+            self.deliberation.hold_stop_until_s = max(times, default=0.0)
 
     def on_tick(self, tick: int, time_s: float, state: Any) -> None:
-        delib = state.extras.get("deliberation")
+        delib = self.deliberation
         if delib is None:
             return
-        from ddp.beliefbase.records import Source
-
         if self.new_goal is not None and time_s >= self.new_goal[0]:
             goal = self.new_goal[1]
             self.new_goal = None
@@ -167,7 +173,10 @@ class TimedFaults:
 
 
 def hooks_from_scenario(scenario: Any, loop: Any) -> list[Any]:
-    """The ``[faults]`` hook factory (registered in ``ddp.scenario.SECTION_HOOKS``)."""
+    """The ``[faults]`` hooks: timed goals and facts, told to the run's deliberation."""
     new_goal = _timed(scenario, "new_goal", "goal")
     fact = _timed(scenario, "assert_fact", "fact")
-    return [TimedFaults(new_goal, fact)] if new_goal or fact else []
+    if not (new_goal or fact):
+        return []
+    deliberation = next((h for h in loop.hooks if isinstance(h, Deliberation)), None)
+    return [TimedFaults(new_goal, fact, deliberation)]

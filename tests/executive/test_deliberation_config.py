@@ -8,9 +8,8 @@ from pathlib import Path
 import pytest
 
 from ddp.errors import InputError
-from ddp.runtime.deliberation import DeliberationConfig
-from ddp.runtime.faults import edit_world, parse_cli_fault
-from ddp.scenario import load_scenario
+from ddp.domains.office.faults import edit_world, parse_cli_fault
+from ddp.scenario import deliberation_config, load_scenario
 
 MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"
 ROOT = MISSION.parents[1]
@@ -33,13 +32,13 @@ def line_of(folder: Path, start: str) -> int:
 
 
 def test_mission_section_is_read() -> None:
-    config = DeliberationConfig.from_scenario(load_scenario(MISSION))
+    config = deliberation_config(load_scenario(MISSION))
     assert config.domain.resolve() == ROOT / "domains" / "pddl" / "office" / "domain.pddl"
     assert config.planner == "fast-downward"
     assert config.executor.timeout_for("go-in-rm") == 40.0
     assert config.executor.timeout_for("deliver") == config.executor.default_timeout_s
     assert config.executor.failure_beliefs == {"go-in-rm": ["Blocked(?d)"]}
-    assert config.at_door_m == (1.3, 1.6)
+    assert config.localization.at_door_m == (1.3, 1.6)
 
 
 @pytest.mark.parametrize(
@@ -54,7 +53,7 @@ def test_mission_section_is_read() -> None:
 def test_bad_deliberation_values(tmp_path, replace, start, message) -> None:
     folder = mission_copy(tmp_path, replace=replace)
     with pytest.raises(InputError) as err:
-        DeliberationConfig.from_scenario(load_scenario(folder))
+        deliberation_config(load_scenario(folder))
     assert message in str(err.value)
     assert err.value.line == line_of(folder, start)
 
@@ -64,7 +63,7 @@ def test_bad_goal(tmp_path) -> None:
         tmp_path, replace=("planner =", 'goal = "Delivered(letter 1)"\nplanner =')
     )
     with pytest.raises(InputError, match="bad goal"):
-        DeliberationConfig.from_scenario(load_scenario(folder))
+        deliberation_config(load_scenario(folder))
 
 
 def test_faults_edit_the_world(tmp_path) -> None:

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -39,32 +39,50 @@ from typing import Any
 import numpy as np
 
 from ddp.beliefbase.atoms import Atom
-from ddp.beliefbase.records import RECOGNIZED, Event, Source
-from ddp.errors import InputError
-from ddp.runtime.executor import Executor, ExecutorConfig, Planned
-from ddp.runtime.operators import ground
+from ddp.beliefbase.base import BeliefBase
+from ddp.beliefbase.records import ACCEPTED, ASSERTED, RECOGNIZED, RETRACTED, Event, Source
+from ddp.executive.executor import (
+    FINAL_GOAL_STATUSES,
+    Executor,
+    ExecutorConfig,
+    GoalStatus,
+    Planned,
+)
+from ddp.executive.localization import ChangeKind, Localization
+from ddp.executive.operators import ground
+from ddp.planning import goal_atoms, initial_atoms, plan_problem, read_problem, with_initial_state
+from ddp.planning.result import PlanStatus
+from ddp.planning.state import fluent_expression, problem_vocabulary
+from ddp.runtime.events import EventLog
+from ddp.runtime.influence import InfluenceMatrix
+from ddp.tomlfile import Table, load_dataclass
 
-_KEYS = {
-    "domain",
-    "problem",
-    "goal",
-    "influence",
-    "rules",
-    "planner",
-    "plan_timeout_s",
-    "stop",
-    "at_door_m",
-    "corridor_margin_m",
-    "timeouts",
-    "on_failure",
-    "default_timeout_s",
-    "max_replans",
-}
+
+@dataclass
+class _Section:
+    """The ``[deliberation]`` keys as written (types checked by ``load_dataclass``)."""
+
+    domain: str
+    problem: str
+    influence: str
+    goal: list[str] | str | None = None
+    rules: list[str] = field(default_factory=list)
+    planner: str = "fast-downward"
+    plan_timeout_s: float | bool = 20.0
+    stop: bool = True
+    timeouts: dict[str, Any] = field(default_factory=dict)
+    on_failure: dict[str, list[str] | str] = field(default_factory=dict)
+    default_timeout_s: float = ExecutorConfig().default_timeout_s
+    max_replans: int = ExecutorConfig().max_replans
 
 
 @dataclass
 class DeliberationConfig:
-    """The ``[deliberation]`` section, paths resolved against the scenario folder."""
+    """The ``[deliberation]`` section, paths resolved against the scenario folder.
+
+    ``localization`` holds the domain's own keys of the section (the office: door radii
+    and the corridor margin), parsed by the domain.
+    """
 
     domain: Path
     problem: Path
@@ -74,88 +92,67 @@ class DeliberationConfig:
     planner: str = "fast-downward"
     plan_timeout_s: float | None = 20.0
     stop: bool = True
-    at_door_m: tuple[float, float] = (0.6, 0.9)
-    corridor_margin_m: float | None = 0.3  # InCorridor on re-entering; None: off
     executor: ExecutorConfig = field(default_factory=ExecutorConfig)
+    localization: Any = None
 
     @classmethod
-    def from_scenario(cls, scenario: Any) -> DeliberationConfig:
-        data = scenario.section("deliberation") or {}
-        folder = scenario.folder
+    def from_table(
+        cls,
+        table: Table,
+        folder: Path,
+        default_timeouts_s: Mapping[str, float] | None = None,
+        localization_keys: frozenset[str] = frozenset(),
+        localization: Callable[[Table], Any] | None = None,
+    ) -> DeliberationConfig:
+        """Read and check the section; the domain's keys go to ``localization(table)``."""
+        raw = load_dataclass(_Section, table, skip=localization_keys)
 
-        def fail(key: str | None, message: str, table: str = "deliberation") -> InputError:
-            line, col = scenario.key_location(table, key)
-            return InputError(scenario.path, message, line, col)
-
-        for key in data:
-            if key not in _KEYS:
-                raise fail(
-                    key,
-                    f"unknown key '{key}' in [deliberation] (known: {', '.join(sorted(_KEYS))})",
-                )
-
-        def path(key: str, required: bool = True) -> Path | None:
-            if key not in data:
-                if required:
-                    raise fail(None, f"[deliberation] needs '{key}'")
-                return None
-            p = folder / str(data[key])
+        def path(key: str, value: str) -> Path:
+            p = folder / value
             if not p.exists():
-                raise fail(key, f"{key} file '{data[key]}' not found")
+                raise table.error(key, f"{key} file '{value}' not found")
             return p
 
         rules = []
-        for r in data.get("rules", []):
-            p = folder / str(r)
+        for r in raw.rules:
+            p = folder / r
             if not p.exists():
-                raise fail("rules", f"rules file '{r}' not found")
+                raise table.error("rules", f"rules file '{r}' not found")
             rules.append(p)
-        goal = data.get("goal")
-        if isinstance(goal, str):
-            goal = [goal]
-        if goal is not None:
-            for g in goal:
-                try:
-                    Atom.parse(str(g))
-                except ValueError as exc:
-                    raise fail("goal", f"bad goal {g!r}: {exc}") from None
-        timeouts = data.get("timeouts", {})
-        for k, v in timeouts.items():
-            if not isinstance(v, int | float) or v <= 0:
-                raise fail(
-                    k,
-                    f"time-out of {k} must be a positive number of seconds",
-                    "deliberation.timeouts",
-                )
-        radius = data.get("at_door_m", [0.6, 0.9])
-        if not (isinstance(radius, list) and len(radius) == 2 and 0 < radius[0] <= radius[1]):
-            raise fail("at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave")
-        base = ExecutorConfig()
+        goal = [raw.goal] if isinstance(raw.goal, str) else raw.goal
+        for g in goal or ():
+            try:
+                Atom.parse(g)
+            except ValueError as exc:
+                raise table.error("goal", f"bad goal {g!r}: {exc}") from None
+        timeouts = table.sub("timeouts")
+        for k, v in raw.timeouts.items():
+            if isinstance(v, bool) or not isinstance(v, int | float) or v <= 0:
+                raise timeouts.error(k, f"time-out of {k} must be a positive number of seconds")
         executor = ExecutorConfig(
-            timeouts_s={**base.timeouts_s, **{str(k): float(v) for k, v in timeouts.items()}},
-            default_timeout_s=float(data.get("default_timeout_s", base.default_timeout_s)),
+            timeouts_s={
+                **(default_timeouts_s or {}),
+                **{str(k): float(v) for k, v in raw.timeouts.items()},
+            },
+            default_timeout_s=raw.default_timeout_s,
             failure_beliefs={
                 str(k): [str(a) for a in (v if isinstance(v, list) else [v])]
-                for k, v in data.get("on_failure", {}).items()
+                for k, v in raw.on_failure.items()
             },
-            max_replans=int(data.get("max_replans", base.max_replans)),
+            max_replans=raw.max_replans,
         )
-        limit = data.get("plan_timeout_s", 20.0)
-        margin = data.get("corridor_margin_m", 0.3)
-        if margin is not False and (not isinstance(margin, int | float) or margin < 0):
-            raise fail("corridor_margin_m", "'corridor_margin_m' must be >= 0 (m) or false")
+        limit = raw.plan_timeout_s
         return cls(
-            domain=path("domain"),  # type: ignore[arg-type]
-            problem=path("problem"),  # type: ignore[arg-type]
-            influence=path("influence"),  # type: ignore[arg-type]
-            goal=[str(g) for g in goal] if goal is not None else None,
+            domain=path("domain", raw.domain),
+            problem=path("problem", raw.problem),
+            influence=path("influence", raw.influence),
+            goal=goal,
             rules=rules,
-            planner=str(data.get("planner", "fast-downward")),
-            plan_timeout_s=float(limit) if limit else None,
-            stop=bool(data.get("stop", True)),
-            at_door_m=(float(radius[0]), float(radius[1])),
-            corridor_margin_m=None if margin is False else float(margin),
+            planner=raw.planner,
+            plan_timeout_s=float(limit) if limit and limit is not True else None,
+            stop=raw.stop,
             executor=executor,
+            localization=localization(table) if localization is not None else None,
         )
 
 
@@ -164,24 +161,17 @@ class ProblemPlanner:
     initial state, the executor's goals; every call timed (wall clock, logged)."""
 
     def __init__(self, domain: Path, problem: Path, planner: str, timeout_s: float | None) -> None:
-        from ddp.planning import read_problem
-
         self.problem = read_problem(domain, problem)
         self.planner = planner
         self.timeout_s = timeout_s
 
     def goal_atoms(self) -> list[Atom]:
-        from ddp.planning import goal_atoms
-
         return [Atom.from_pddl(g) for g in goal_atoms(self.problem)]
 
     def parameters(self, schema: str) -> list[str]:
         return [p.name for p in self.problem.action(schema).parameters]
 
     def __call__(self, believed: set[Atom], goals: list[Atom]) -> Planned:
-        from ddp.planning import plan_problem, with_initial_state
-        from ddp.planning.state import fluent_expression
-
         start = time.perf_counter()
         problem = with_initial_state(self.problem, believed)
         problem.clear_goals()
@@ -189,7 +179,7 @@ class ProblemPlanner:
             expression = fluent_expression(problem, g)
             if expression is None:
                 return Planned(
-                    "error",
+                    PlanStatus.ERROR,
                     [],
                     self.planner,
                     time.perf_counter() - start,
@@ -197,55 +187,54 @@ class ProblemPlanner:
                 )
             problem.add_goal(expression)
         result = plan_problem(problem, self.planner, self.timeout_s)
-        if result.status == "error":  # a planner process failing once is not the answer
+        if result.status == PlanStatus.ERROR:  # a planner process failing once is not the answer
             result = plan_problem(problem, self.planner, self.timeout_s)
         steps = [ground(self.problem, a) for a in result.actions] if result.solved else []
         return Planned(
-            result.status, steps, result.planner, time.perf_counter() - start, result.message
+            PlanStatus(result.status),
+            steps,
+            result.planner,
+            time.perf_counter() - start,
+            result.message,
         )
 
 
 class Deliberation:
-    """The hook: localization → belief base ← recognition; belief changes → executor."""
+    """The hook: localization → belief base ← recognition; belief changes → executor.
+
+    ``localization`` is the domain's belief source from the pose estimate;
+    ``recognition`` the online recognition hook, if the scenario has chronicles.
+    """
 
     def __init__(
         self,
         config: DeliberationConfig,
-        arena: Any,
+        localization: Localization,
         behavior_names: list[str],
         recognition: Any = None,
-        plan_log: Any = None,
+        plan_log: EventLog | None = None,
     ) -> None:
-        from ddp.beliefbase.base import BeliefBase
-        from ddp.beliefbase.localization import Door, DoorLocalizer
-        from ddp.planning.state import initial_atoms, problem_vocabulary
-        from ddp.runtime.influence import InfluenceMatrix
-
         self.config = config
         self.planner = ProblemPlanner(
             config.domain, config.problem, config.planner, config.plan_timeout_s
         )
         problem = self.planner.problem
-        self.doors = [Door.from_arena(d) for d in arena.doors]
-        door_facts = [Atom("DoorOf", (d.name, d.room)) for d in self.doors]
-        self.belief_base = BeliefBase(config.rules, [*problem_vocabulary(problem), *door_facts])
-        self._initial = [*initial_atoms(problem), *door_facts]
-        self.localizer = DoorLocalizer(self.doors, *config.at_door_m)
-        self.corridor = None
-        if config.corridor_margin_m is not None and arena.corridor is not None:
-            from ddp.runtime.region_localization import CorridorLocalizer
-
-            self.corridor = CorridorLocalizer(arena.corridor, config.corridor_margin_m)
+        self.localization = localization
+        static = localization.static_facts()
+        self.belief_base = BeliefBase(config.rules, [*problem_vocabulary(problem), *static])
+        self._static = static
+        self._initial = [*initial_atoms(problem), *static]
         self.matrix = InfluenceMatrix.load(
             config.influence, behaviors=behavior_names, operators=[a.name for a in problem.actions]
         )
         self.behavior_names = list(behavior_names)
         self.recognition = recognition
-        if recognition is not None and hasattr(recognition, "listeners"):
+        if recognition is not None:
             recognition.listeners.append(self.on_occurrence)
         self.plan_log = plan_log
         self.plan_events: list[dict] = []  # every plan.jsonl object, in order
         self.state: Any = None
+        self.hold_stop_until_s = -1.0  # e.g. a goal still to come from outside
         goals = config.goal if config.goal is not None else self.planner.goal_atoms()
         self.executor = Executor(
             beliefs=self,
@@ -262,10 +251,12 @@ class Deliberation:
     def atoms(self) -> list[Atom]:
         return self.belief_base.atoms()
 
-    def assert_external(self, atom: Atom, time_s: float, source: Any = None) -> list[Event]:
+    def assert_external(
+        self, atom: Atom | str, time_s: float, source: Source | None = None
+    ) -> list[Event]:
         return self._changed(self.belief_base.assert_external(atom, time_s, source))
 
-    def retract(self, atom: Atom, time_s: float, reason: str = "retracted") -> list[Event]:
+    def retract(self, atom: Atom | str, time_s: float, reason: str = "retracted") -> list[Event]:
         return self._changed(self.belief_base.retract(atom, time_s, reason))
 
     def beliefs_changed(self, events: list[Event]) -> list[Event]:
@@ -284,25 +275,25 @@ class Deliberation:
         return events
 
     def _mirror(self, event: Event) -> None:
-        """Belief changes of At(door) go to the recognizer too (``holds At(?d) at t4``)."""
+        """Belief changes of the localization's mirrored predicates (the office: At) go to
+        the recognizer too, so that a chronicle can say ``holds At(?d) at t4``."""
         rec = getattr(self.recognition, "recognizer", None)
         if rec is None or self.state is None:
             return
         atom = Atom.parse(event.fact)
-        if atom.predicate != "At":
+        if atom.predicate not in self.localization.mirrored:
             return
         tick = self.state.tick
-        if event.event in ("asserted", "accepted"):
+        if event.event in (ASSERTED, ACCEPTED):
             rec.assert_fact(atom.predicate, atom.args, tick)
-        elif event.event == "retracted":
+        elif event.event == RETRACTED:
             rec.retract_fact(atom.predicate, atom.args, max(tick - 1, 0))
 
     # -- the executor's outputs ----------------------------------------------------------
     def _column(self, schema: str) -> np.ndarray | None:
-        try:
-            return self.matrix.column(schema, self.behavior_names)
-        except KeyError:
+        if not self.matrix.has(schema):
             return None
+        return self.matrix.column(schema, self.behavior_names)
 
     def _set_influence(self, column: np.ndarray | None) -> None:
         if self.state is not None:
@@ -322,19 +313,14 @@ class Deliberation:
     # -- hook ------------------------------------------------------------------------------
     def on_start(self, state: Any) -> None:
         self.state = state
-        state.extras["deliberation"] = self
-        # run.json lists the belief rules, so that `ddp shell RUN_DIR` decides as the run did
-        base = Path(state.run_dir).resolve() if state.run_dir is not None else Path.cwd()
-        rules = [os.path.relpath(p.resolve(), base) for p in self.config.rules]
-        state.extras["run_meta"] = {"rules": rules}
         events = self.belief_base.seed(
             self._initial, 0.0, Source("domain", {"problem": self.planner.problem.name})
         )
         self._changed(events)
         rec = getattr(self.recognition, "recognizer", None)
         if rec is not None:
-            for d in self.doors:
-                rec.assert_fact("DoorOf", (d.name, d.room), 0)
+            for atom in self._static:
+                rec.assert_fact(atom.predicate, atom.args, 0)
         self._localize(0.0, state)
         self.executor.step(0.0)
         self._check_stop(0.0, state)
@@ -345,13 +331,11 @@ class Deliberation:
         self._check_stop(time_s, state)
 
     def on_occurrence(self, occurrence: Any, state: Any) -> None:
-        """A recognized chronicle: a hypothesis for the belief base."""
+        """A recognized chronicle: a hypothesis for the belief base (its fact atom was
+        checked when the chronicle was loaded, so a parse error here is a bug)."""
         chronicles = getattr(self.recognition, "chronicles", None)
         source = Source.from_occurrence(occurrence, chronicles=chronicles)
-        try:
-            atom = Atom.parse(occurrence.fact_atom())
-        except ValueError:
-            return
+        atom = Atom.parse(occurrence.fact_atom())
         time_s = float(occurrence.reported_tick or occurrence.tick) * state.world.dt_s
         events = self.belief_base.add_hypothesis(
             atom, time_s, source, valid_from=occurrence.fact_time
@@ -359,40 +343,42 @@ class Deliberation:
         self._changed(events)
 
     def on_finish(self, state: Any) -> None:
+        if self.plan_log is not None:
+            self.plan_log.close()
+
+    def summary(self, state: Any) -> dict[str, Any]:
+        """The goal's outcome for run.json's summary."""
         ex = self.executor
         status, reason = ex.status, ex.reason
-        if status not in ("reached", "unreachable"):
+        if status not in FINAL_GOAL_STATUSES:
             doing = f"; current operator {ex.operator.name}" if ex.operator is not None else ""
-            status = "not reached"
+            status = GoalStatus.NOT_REACHED
             reason = f"the run ended at {state.time_s:.1f} s before the goal held{doing}"
-        state.extras["summary"] = {
+        return {
             "goal": [str(g) for g in ex.goals],
             "goal_status": status,
             "goal_reason": reason,
             "replans": ex.replans,
             "plan_seconds": [round(s, 4) for s in ex.plan_seconds],
         }
-        if self.plan_log is not None:
-            self.plan_log.close()
+
+    def run_meta(self, state: Any) -> dict[str, Any]:
+        """run.json lists the belief rules, so that `ddp shell RUN_DIR` decides as the run did."""
+        base = Path(state.run_dir).resolve() if state.run_dir is not None else Path.cwd()
+        return {"rules": [os.path.relpath(p.resolve(), base) for p in self.config.rules]}
 
     def _localize(self, time_s: float, state: Any) -> None:
-        pose = state.odometry_pose
-        for change in self.localizer.update(pose):
-            if change.kind == "assert":
-                source = Source.localization(change.door, change.distance_m, tuple(pose))
-                self.assert_external(change.atom, time_s, source)
+        for change in self.localization.update(state.odometry_pose):
+            if change.kind == ChangeKind.ASSERT:
+                self.assert_external(change.atom, time_s, change.source)
             else:
-                reason = f"localization: {change.distance_m:.2f} m from door {change.door}"
-                self.retract(change.atom, time_s, reason)
-        if self.corridor is not None and self.corridor.update(pose):
-            where = {"region": "corridor", "pose": [round(float(v), 4) for v in pose]}
-            self.assert_external(Atom("InCorridor"), time_s, Source("localization", where))
+                self.retract(change.atom, time_s, change.reason)
 
     def _check_stop(self, time_s: float, state: Any) -> None:
         status = self.executor.status
-        if time_s <= state.extras.get("hold_until_s", -1.0):  # e.g. a new goal still to come
+        if time_s <= self.hold_stop_until_s:
             return
-        if self.config.stop and status in ("reached", "unreachable"):
+        if self.config.stop and status in FINAL_GOAL_STATUSES:
             state.request_stop(f"goal {status}: {self.executor.reason}")
 
     # -- for the shell -------------------------------------------------------------------
@@ -401,23 +387,3 @@ class Deliberation:
 
     def plan(self) -> list[str]:
         return self.executor.plan_names()
-
-
-def find_recognition(hooks: Iterable[Any]) -> Any:
-    for hook in hooks:
-        if hasattr(hook, "recognizer") and hasattr(hook, "listeners"):
-            return hook
-    return None
-
-
-def hooks_from_scenario(scenario: Any, loop: Any) -> list[Any]:
-    """The ``[deliberation]`` hook factory (registered in ``ddp.scenario.SECTION_HOOKS``)."""
-    from ddp.runtime.loop import EventLog
-
-    config = DeliberationConfig.from_scenario(scenario)
-    run_dir = loop.state.run_dir
-    plan_log = EventLog(Path(run_dir) / "plan.jsonl" if run_dir is not None else None)
-    hook = Deliberation(
-        config, loop.world.arena, loop.engine.behavior_names, find_recognition(loop.hooks), plan_log
-    )
-    return [hook]

@@ -1,6 +1,6 @@
 """Corridor localization: InCorridor only when the pose estimate comes back well inside."""
 
-from ddp.runtime.region_localization import CorridorLocalizer
+from ddp.domains.office.corridor import CorridorLocalizer
 
 CORRIDOR = [(0.0, 0.0), (2.2, 0.0), (2.2, 16.0), (0.0, 16.0)]
 

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from ddp.beliefbase.atoms import Atom
-from ddp.runtime.executor import Executor, ExecutorConfig, Planned
-from ddp.runtime.operators import ground, project
+from ddp.executive.executor import Executor, ExecutorConfig, Planned
+from ddp.executive.operators import ground, project
 
 ROOT = Path(__file__).resolve().parents[2]
 MISSION = ROOT / "examples" / "mail_delivery"

@@ -5,12 +5,12 @@ from pathlib import Path
 
 import pytest
 
-from ddp.runtime.office_percepts import OfficePerception
+from ddp.domains.office.percepts import OfficePerception
 from ddp.sim.arena import Start, load_arena
 from ddp.sim.robot import Noise
 from ddp.sim.world import Command, World
 
-ARENA = load_arena(Path(__file__).resolve().parents[2] / "examples" / "example1" / "arena.toml")
+ARENA = load_arena(Path(__file__).resolve().parents[3] / "examples" / "example1" / "arena.toml")
 
 
 def perceive_at(x, y, heading_deg=90.0, ticks=20):

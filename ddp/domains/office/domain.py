@@ -1,0 +1,72 @@
+"""The office as a :class:`ddp.executive.domain.Domain`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ddp.domains.office import faults
+from ddp.domains.office.behaviors import office_behaviors
+from ddp.domains.office.localization import Door, OfficeLocalization
+from ddp.domains.office.percepts import OfficePerception
+from ddp.executive.domain import Domain, Section
+from ddp.tomlfile import Table
+
+# simulated seconds an operator of each schema may run before the executor gives up on it
+OPERATOR_TIMEOUTS_S = {"go-to-door": 90.0, "go-in-rm": 45.0, "leave-rm": 60.0}
+
+
+@dataclass(frozen=True)
+class LocalizationOptions:
+    """The office's keys in ``[deliberation]``.
+
+    ``at_door_m``: enter / leave radius (m) around a door's centre for ``At(door)``;
+    ``corridor_margin_m``: ``InCorridor`` when the estimate is this far inside the
+    corridor again (``None``, written ``false``: off).
+    """
+
+    at_door_m: tuple[float, float] = (0.6, 0.9)
+    corridor_margin_m: float | None = 0.3
+
+
+def parse_localization(table: Table) -> LocalizationOptions:
+    data = table.data
+    radius = data.get("at_door_m", [0.6, 0.9])
+    if not (
+        isinstance(radius, list)
+        and len(radius) == 2
+        and all(isinstance(r, int | float) and not isinstance(r, bool) for r in radius)
+        and 0 < radius[0] <= radius[1]
+    ):
+        raise table.error("at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave")
+    margin = data.get("corridor_margin_m", 0.3)
+    if margin is not False and (
+        isinstance(margin, bool) or not isinstance(margin, int | float) or margin < 0
+    ):
+        raise table.error("corridor_margin_m", "'corridor_margin_m' must be >= 0 (m) or false")
+    return LocalizationOptions(
+        (float(radius[0]), float(radius[1])), None if margin is False else float(margin)
+    )
+
+
+def localization(arena: Any, options: LocalizationOptions | None) -> OfficeLocalization:
+    options = options or LocalizationOptions()
+    return OfficeLocalization(
+        [Door.from_arena(d) for d in arena.doors],
+        options.at_door_m,
+        arena.corridor,
+        options.corridor_margin_m,
+    )
+
+
+DOMAIN = Domain(
+    name="office",
+    behaviors=office_behaviors,
+    perception=OfficePerception,
+    localization=localization,
+    localization_keys=frozenset({"at_door_m", "corridor_margin_m"}),
+    parse_localization=parse_localization,
+    operator_timeouts_s=OPERATOR_TIMEOUTS_S,
+    sections={"faults": Section(edit_world=faults.edit_world, hooks=faults.hooks_from_scenario)},
+    parse_fault=faults.parse_cli_fault,
+)

@@ -1,0 +1,134 @@
+"""The office's localization, a belief source: ``At(door)`` and ``InCorridor`` from the
+robot's pose estimate.
+
+The pose is the dead-reckoning estimate (never ground truth). The robot is at a door when
+it comes within ``enter_radius_m`` of the door's centre and stops being there beyond
+``exit_radius_m`` (hysteresis, so that noise at the border does not make the fact
+flicker). When the estimate comes back well inside the corridor, ``InCorridor`` is
+asserted (see :mod:`ddp.domains.office.corridor`). Doors are plain data, so this module
+needs nothing from the simulator; :class:`OfficeLocalization` is the office domain's
+:class:`ddp.executive.localization.Localization`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ddp.beliefbase.atoms import Atom
+from ddp.beliefbase.records import Source
+from ddp.domains.office.corridor import CorridorLocalizer
+from ddp.executive.localization import BeliefChange, ChangeKind
+
+
+@dataclass(frozen=True)
+class Door:
+    """A door: its name, the room it leads to, its centre in world coordinates (m)."""
+
+    name: str
+    room: str
+    x: float
+    y: float
+
+    @classmethod
+    def from_arena(cls, door: Any) -> Door:
+        """From any object with ``name``, ``room`` and ``center_world`` (e.g. the arena's doors)."""
+        x, y = door.center_world[:2]
+        return cls(str(door.name), str(door.room), float(x), float(y))
+
+
+class Change(NamedTuple):
+    """One door change: the robot came to a door (assert) or left it (retract)."""
+
+    kind: ChangeKind
+    atom: Atom
+    door: str
+    distance_m: float
+
+
+class DoorLocalizer:
+    """Which door, if any, the robot is at; ``update`` reports the changes."""
+
+    def __init__(
+        self, doors: Iterable[Door], enter_radius_m: float = 0.6, exit_radius_m: float = 0.9
+    ) -> None:
+        if not 0 < enter_radius_m <= exit_radius_m:
+            raise ValueError("need 0 < enter_radius_m <= exit_radius_m")
+        self.doors = list(doors)
+        self.enter_radius_m = enter_radius_m
+        self.exit_radius_m = exit_radius_m
+        self._xy = np.array([[d.x, d.y] for d in self.doors], dtype=float).reshape(-1, 2)
+        self.current: int | None = None
+
+    @property
+    def door(self) -> Door | None:
+        return self.doors[self.current] if self.current is not None else None
+
+    def door_facts(self) -> list[Atom]:
+        """``DoorOf(door, room)`` for every door (static facts for the belief base)."""
+        return [Atom("DoorOf", (d.name, d.room)) for d in self.doors]
+
+    def update(self, pose_world: Sequence[float]) -> list[Change]:
+        """Feed a pose estimate (x, y[, theta]); the At(door) changes it causes."""
+        if not self.doors:
+            return []
+        distances = np.hypot(self._xy[:, 0] - pose_world[0], self._xy[:, 1] - pose_world[1])
+        nearest = int(np.argmin(distances))
+        changes: list[Change] = []
+        current = self.current
+        if current is not None and distances[current] > self.exit_radius_m:
+            changes.append(self._change(ChangeKind.RETRACT, current, distances))
+            self.current = current = None
+        if distances[nearest] <= self.enter_radius_m and nearest != current:
+            if current is not None:
+                changes.append(self._change(ChangeKind.RETRACT, current, distances))
+            changes.append(self._change(ChangeKind.ASSERT, nearest, distances))
+            self.current = nearest
+        return changes
+
+    def _change(self, kind: ChangeKind, index: int, distances: np.ndarray) -> Change:
+        door = self.doors[index]
+        return Change(kind, Atom("At", (door.name,)), door.name, float(distances[index]))
+
+
+class OfficeLocalization:
+    """Doors and the corridor as beliefs: ``At(door)`` (mirrored to the recognizer, so
+    that ``holds At(?d) at t4`` can bind), ``InCorridor`` on re-entering the corridor,
+    and ``DoorOf(door, room)`` from the floor plan."""
+
+    mirrored = frozenset({"At"})
+
+    def __init__(
+        self,
+        doors: Iterable[Door],
+        at_door_m: tuple[float, float] = (0.6, 0.9),
+        corridor: Sequence[tuple[float, float]] | None = None,
+        corridor_margin_m: float | None = 0.3,
+    ) -> None:
+        self.doors = DoorLocalizer(doors, *at_door_m)
+        self.corridor = (
+            CorridorLocalizer(corridor, corridor_margin_m)
+            if corridor is not None and corridor_margin_m is not None
+            else None
+        )
+
+    def static_facts(self) -> list[Atom]:
+        return self.doors.door_facts()
+
+    def update(self, pose_world: Sequence[float]) -> list[BeliefChange]:
+        out: list[BeliefChange] = []
+        for change in self.doors.update(pose_world):
+            if change.kind == ChangeKind.ASSERT:
+                source = Source.localization(change.door, change.distance_m, tuple(pose_world))
+                out.append(BeliefChange(ChangeKind.ASSERT, change.atom, source))
+            else:
+                reason = f"localization: {change.distance_m:.2f} m from door {change.door}"
+                out.append(BeliefChange(ChangeKind.RETRACT, change.atom, reason=reason))
+        if self.corridor is not None and self.corridor.update(pose_world):
+            where = {"region": "corridor", "pose": [round(float(v), 4) for v in pose_world]}
+            source = Source("localization", where)
+            out.append(BeliefChange(ChangeKind.ASSERT, Atom("InCorridor"), source))
+        return out

@@ -1,0 +1,66 @@
+"""What a domain package supplies, so that the core knows no domain.
+
+A domain (the office: :mod:`ddp.domains.office`) is a package that exports ``DOMAIN``, a
+:class:`Domain`: its behaviors and sensor filters, its localization (the belief source
+from the pose estimate, see :mod:`ddp.executive.localization`), default time-outs of its
+operator schemas, and extra scenario sections (the office: ``[faults]``). A scenario
+names it with ``[scenario] domain = "ddp.domains.office"`` (the default). Its text files
+(PDDL, influence matrix, belief rules, chronicles) stay where users look for them and are
+named by the scenario.
+
+```python
+DOMAIN = Domain(
+    name="warehouse",
+    behaviors=warehouse_behaviors,            # callable(**params) -> list of behaviors
+    perception=WarehousePerception,           # callable(spec=, seed=, dt_s=) -> percepts
+    localization=lambda arena, options: ShelfLocalization(arena.rooms),
+)
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from ddp.executive.localization import Localization
+from ddp.runtime.behavior import Behavior
+from ddp.tomlfile import Table
+
+
+@dataclass(frozen=True)
+class Section:
+    """An extra scenario section a domain understands (e.g. ``[faults]``).
+
+    ``edit_world(scenario, arena, noise) -> (arena, noise)`` runs before the world is
+    built; ``hooks(scenario, loop) -> [hook, ...]`` after the deliberation hook exists.
+    """
+
+    edit_world: Callable[[Any, Any, Any], tuple[Any, Any]] | None = None
+    hooks: Callable[[Any, Any], list[Any]] | None = None
+
+
+def _no_options(table: Table) -> None:
+    return None
+
+
+@dataclass(frozen=True)
+class Domain:
+    """A domain package's parts (see the module docstring)."""
+
+    name: str
+    behaviors: Callable[..., list[Behavior]]
+    perception: Callable[..., Any] | None = None
+    # (arena, options from parse_localization) -> the belief source from the pose estimate
+    localization: Callable[[Any, Any], Localization] | None = None
+    # the domain's own keys of [deliberation], read by parse_localization
+    localization_keys: frozenset[str] = frozenset()
+    parse_localization: Callable[[Table], Any] = _no_options
+    operator_timeouts_s: Mapping[str, float] = field(default_factory=dict)
+    sections: Mapping[str, Section] = field(default_factory=dict)
+    # ``--fault NAME[=VALUE]`` on the command line -> (section key, value) of [faults]
+    parse_fault: Callable[[str], tuple[str, Any]] | None = None
+
+    def behavior_names(self) -> list[str]:
+        return [b.name for b in self.behaviors()]

@@ -1,0 +1,239 @@
+"""Assembly: a scenario's world, engine, recorder, recognizer, deliberation and the
+domain's hooks, put together into one closed loop (:class:`Parts`), then run.
+
+The order is the data flow: the domain's world edits (e.g. a closed door) → the world →
+the behaviors and their sensor filters → the engine → the recorder → the online
+recognizer → the deliberation (belief base, planner, executor) → the domain's hooks.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from ddp.executive.deliberation import Deliberation, DeliberationConfig
+from ddp.runtime.behavior import BehaviorDefinitionError
+from ddp.runtime.engine import Engine
+from ddp.runtime.events import EventLog
+from ddp.runtime.loop import ClosedLoop, LoopResult
+from ddp.runtime.recognition_hook import RecognitionHook
+from ddp.runtime.recorder import Recorder
+from ddp.scenario.config import Scenario
+from ddp.sim.arena import load_arena
+from ddp.sim.robot import Noise
+from ddp.sim.world import World
+
+DELIBERATION = "deliberation"
+
+
+def _import(scenario: Scenario, spec: str, key: str, attr_key: str | None = None) -> Any:
+    """``module:attr`` or a ``file.py:attr`` relative to the scenario folder; errors point
+    at ``key`` (the module) or ``attr_key`` (the attribute, if it has a key of its own)."""
+    table = scenario.table("behaviors")
+    module_name, _, attr = spec.partition(":")
+    if module_name.endswith(".py"):
+        file = scenario.folder / module_name
+        mod_spec = importlib.util.spec_from_file_location(f"_ddp_scenario_{file.stem}", file)
+        if mod_spec is None or mod_spec.loader is None or not file.exists():
+            raise table.error(key, f"cannot load behaviors file '{module_name}'")
+        module = importlib.util.module_from_spec(mod_spec)
+        mod_spec.loader.exec_module(module)
+    else:
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name is None or not module_name.startswith(exc.name):
+                raise  # the module exists but imports something missing: a bug, not input
+            raise table.error(key, f"cannot import '{module_name}': {exc}") from None
+    if not attr:
+        return module
+    if not hasattr(module, attr):
+        raise table.error(attr_key or key, f"'{module_name}' has no '{attr}'")
+    return getattr(module, attr)
+
+
+def behaviors_of(scenario: Scenario) -> tuple[Callable[..., list], Callable[..., Any] | None]:
+    """The behavior factory and the perception class: the scenario's, else the domain's."""
+    b = scenario.behaviors
+    factory = scenario.domain.behaviors
+    if b.module is not None or b.factory is not None:
+        if b.module is None or b.factory is None:
+            key = "factory" if b.factory is None else "module"
+            raise scenario.table("behaviors").error(
+                None, f"[behaviors] names a {'module' if key == 'factory' else 'factory'}: "
+                f"give '{key}' too"
+            )
+        factory = _import(scenario, f"{b.module}:{b.factory}", "module", "factory")
+    perception = scenario.domain.perception
+    if b.perception is not None:
+        perception = _import(scenario, b.perception, "perception") if b.perception else None
+    return factory, perception
+
+
+@dataclass
+class Parts:
+    """The assembled closed loop of a scenario, before it runs."""
+
+    scenario: Scenario
+    world: World
+    engine: Engine
+    loop: ClosedLoop
+    run_dir: Path
+    seed: int
+    recognition: RecognitionHook | None = None
+    deliberation: Deliberation | None = None
+    warnings: list[str] = field(default_factory=list)
+
+    def run(
+        self, seconds: float | None = None, progress: Callable[[int, int], None] | None = None
+    ) -> tuple[LoopResult, dict]:
+        """Run the loop for ``seconds`` of simulated time (default: the scenario's) and
+        write run.json; the loop result and run.json's content."""
+        from ddp.scenario.results import write_run_json
+
+        secs = float(seconds if seconds is not None else self.scenario.seconds)
+        result = self.loop.run(secs, progress=progress)
+        return result, write_run_json(self, result)
+
+    def ticks(self, seconds: float | None = None) -> int:
+        secs = float(seconds if seconds is not None else self.scenario.seconds)
+        return round(secs / self.world.dt_s)
+
+
+def build(
+    scenario: Scenario,
+    seed: int,
+    run_dir: Path,
+    noise: Noise | None = None,
+    start: str | None = None,
+    hooks: Iterable[Any] = (),
+    recognize: bool = True,
+    record: bool = True,
+    clock: Callable[[], float] | None = None,
+    on_event: Callable[[dict], None] | None = None,
+    skip_sections: Iterable[str] = (),
+) -> Parts:
+    """Assemble world, engine, recorder, recognizer, deliberation and the domain's hooks.
+
+    ``skip_sections`` leaves sections out, e.g. ``("deliberation", "faults")`` runs the
+    behaviors with the deliberative part unplugged.
+    """
+    skip = set(skip_sections)
+    domain = scenario.domain
+    sections = {
+        name: section
+        for name, section in domain.sections.items()
+        if scenario.section(name) is not None and name not in skip
+    }
+    arena = load_arena(scenario.arena_file)
+    if noise is None:
+        noise = replace(Noise(), **scenario.noise)
+    for section in sections.values():
+        if section.edit_world is not None:
+            arena, noise = section.edit_world(scenario, arena, noise)
+    factory, perception_cls = behaviors_of(scenario)
+    world = World(arena, seed=seed, noise=noise, start=start or scenario.start)
+    try:
+        perception = (
+            perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
+            if perception_cls is not None
+            else None
+        )
+        try:
+            behaviors = factory(**scenario.behaviors.params)
+            engine = Engine(behaviors, perception, dt_s=world.dt_s)
+        except BehaviorDefinitionError as exc:
+            raise scenario.table("behaviors").error(None, f"behaviors: {exc}") from None
+        run_dir.mkdir(parents=True, exist_ok=True)
+        recorder = (
+            Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms])
+            if record
+            else None
+        )
+        loop = ClosedLoop(
+            world,
+            engine,
+            recorder,
+            events=EventLog(run_dir / "facts.jsonl"),
+            run_dir=run_dir,
+            scenario=scenario,
+            clock=clock,
+        )
+        loop.state.on_event = on_event
+        parts = Parts(scenario, world, engine, loop, run_dir, seed, warnings=list(scenario.warnings))
+        if recognize and scenario.chronicles:
+            parts.recognition = RecognitionHook(
+                scenario.chronicles, engine.behavior_names, world.dt_s
+            )
+            loop.add_hook(parts.recognition)
+        if scenario.section(DELIBERATION) is not None and DELIBERATION not in skip:
+            parts.deliberation = _deliberation(scenario, loop, parts.recognition)
+            loop.add_hook(parts.deliberation)
+        for section in sections.values():
+            if section.hooks is not None:
+                for hook in section.hooks(scenario, loop):
+                    loop.add_hook(hook)
+        for hook in hooks:
+            loop.add_hook(hook)
+    except BaseException:
+        world.close()
+        raise
+    return parts
+
+
+def deliberation_config(scenario: Scenario) -> DeliberationConfig:
+    """The ``[deliberation]`` section read with the scenario's domain's defaults and keys."""
+    domain = scenario.domain
+    return DeliberationConfig.from_table(
+        scenario.table(DELIBERATION),
+        scenario.folder,
+        default_timeouts_s=domain.operator_timeouts_s,
+        localization_keys=domain.localization_keys,
+        localization=domain.parse_localization,
+    )
+
+
+def _deliberation(
+    scenario: Scenario, loop: ClosedLoop, recognition: RecognitionHook | None
+) -> Deliberation:
+    config = deliberation_config(scenario)
+    make_localization = scenario.domain.localization
+    if make_localization is None:
+        raise scenario.table(DELIBERATION).error(
+            None, f"domain '{scenario.domain.name}' has no localization to deliberate with"
+        )
+    run_dir = loop.state.run_dir
+    plan_log = EventLog(Path(run_dir) / "plan.jsonl" if run_dir is not None else None)
+    return Deliberation(
+        config,
+        make_localization(loop.world.arena, config.localization),
+        loop.engine.behavior_names,
+        recognition,
+        plan_log,
+    )
+
+
+def check_scenario(path: str | Path) -> str:
+    """``ddp check scenario.toml``: the file, its arena, its sections, the start pose."""
+    scenario = load_scenario_checked(path)
+    arena = load_arena(scenario.arena_file)
+    World(arena, start=scenario.start)  # the robot must fit at its start pose
+    return f"scenario '{scenario.name}', arena '{arena.name}'"
+
+
+def load_scenario_checked(path: str | Path) -> Scenario:
+    """Load a scenario and read every section it has, so that errors show before a run."""
+    from ddp.scenario.config import load_scenario
+
+    scenario = load_scenario(path)
+    behaviors_of(scenario)
+    if scenario.section(DELIBERATION) is not None:
+        deliberation_config(scenario)
+    return scenario
+
+
+

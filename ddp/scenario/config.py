@@ -1,0 +1,218 @@
+"""Scenario folders: ``scenario.toml`` read into typed sections, with file positions.
+
+```toml
+[scenario]
+name = "example1"
+seconds = 40            # default run length (simulated)
+seed = 0
+domain = "ddp.domains.office"   # the domain package (the default)
+
+[arena]
+file = "arena.toml"
+start = "default"
+
+[robot]                 # optional: sensor noise / odometry drift (see ddp.sim.robot.Noise)
+noise = { laser_m = 0.01, ir_m = 0.01, odom_dist_frac = 0.02 }
+
+[behaviors]             # optional: the domain's behaviors unless named here
+module = "ddp.domains.office.behaviors"   # or a .py file in the folder
+factory = "office_behaviors"              # returns the list of behaviors
+perception = "ddp.domains.office.percepts:OfficePerception"   # "" = raw Readings
+[behaviors.params.Wander]                 # per-behavior parameter overrides
+k1 = 2.0
+
+[recognition]
+chronicles = ["inroom.chr"]               # paths relative to the folder
+```
+
+``[deliberation]`` is read by :mod:`ddp.executive.deliberation`; a domain may add sections
+of its own (the office: ``[faults]``). Every section is read by one loader,
+:func:`ddp.tomlfile.load_dataclass`, so unknown keys and wrong types are located errors.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ddp.errors import InputError
+from ddp.executive.domain import Domain
+from ddp.tomlfile import Table, TomlDoc, load_dataclass
+
+DEFAULT_DOMAIN = "ddp.domains.office"
+# module paths of the first release -> where they live now (old scenario files keep working)
+MOVED_MODULES = {
+    "ddp.runtime.office_behaviors": "ddp.domains.office.behaviors",
+    "ddp.runtime.office_percepts": "ddp.domains.office.percepts",
+}
+CORE_SECTIONS = ("scenario", "arena", "robot", "behaviors", "recognition", "deliberation")
+
+
+@dataclass
+class ScenarioSection:
+    name: str | None = None
+    seconds: float = 40.0
+    seed: int = 0
+    domain: str = DEFAULT_DOMAIN
+
+
+@dataclass
+class ArenaSection:
+    file: str
+    start: str = "default"
+
+
+@dataclass
+class RobotSection:
+    noise: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class BehaviorsSection:
+    module: str | None = None
+    factory: str | None = None
+    perception: str | None = None
+    params: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+
+@dataclass
+class RecognitionSection:
+    chronicles: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Scenario:
+    """A parsed scenario folder: the typed core sections, the domain, the raw document."""
+
+    path: Path  # the scenario.toml file
+    doc: TomlDoc
+    name: str
+    seconds: float
+    seed: int
+    domain: Domain
+    arena_file: Path
+    start: str
+    noise: dict[str, float]
+    behaviors: BehaviorsSection
+    chronicles: list[Path]
+    warnings: list[str] = field(default_factory=list)
+    overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    @property
+    def folder(self) -> Path:
+        return self.path.parent
+
+    @property
+    def data(self) -> dict[str, Any]:
+        return self.doc.data
+
+    def table(self, name: str) -> Table:
+        """A section of the file, with ``overrides`` (e.g. ``--fault``) merged in."""
+        table = self.doc.table(name)
+        extra = self.overrides.get(name)
+        return Table(table.doc, name, {**table.data, **extra}) if extra else table
+
+    def section(self, name: str) -> dict[str, Any] | None:
+        """A section's data (with overrides), or None when the scenario has none."""
+        if name not in self.doc.data and name not in self.overrides:
+            return None
+        return dict(self.table(name).data)
+
+    def override(self, section: str, key: str, value: Any) -> None:
+        """Set ``[section] key = value`` for this run only (``--fault``, ``faults=``)."""
+        self.overrides.setdefault(section, {})[key] = value
+
+    def key_location(self, section: str, key: str | None = None) -> tuple[int, int]:
+        return self.doc.table(section).where(key)
+
+
+def load_domain(module_name: str, where: Table) -> Domain:
+    """The ``DOMAIN`` of a domain package, or a located error."""
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        if exc.name is None or not module_name.startswith(exc.name):
+            raise
+        raise where.error("domain", f"cannot import domain '{module_name}': {exc}") from None
+    domain = getattr(module, "DOMAIN", None)
+    if not isinstance(domain, Domain):
+        raise where.error("domain", f"'{module_name}' has no DOMAIN (a ddp.executive.domain.Domain)")
+    return domain
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read a scenario folder (or its scenario.toml); InputError on bad content."""
+    from ddp.sim.robot import Noise
+
+    p = Path(path)
+    file = p / "scenario.toml" if p.is_dir() else p
+    if not file.exists():
+        raise InputError(file, "no scenario.toml here (a scenario is a folder with scenario.toml)")
+    doc = TomlDoc.read(file)
+    meta_table = doc.table("scenario")
+    meta = load_dataclass(ScenarioSection, meta_table)
+    domain = load_domain(meta.domain, meta_table)
+    known = (*CORE_SECTIONS, *domain.sections)
+    for section in doc.data:
+        if section not in known:
+            raise doc.table(section).error(
+                None, f"unknown section [{section}] (known: {', '.join(sorted(known))})"
+            )
+    arena_table = doc.table("arena")
+    if "file" not in arena_table.data:
+        raise arena_table.error(
+            None, "[arena] needs 'file' (the arena TOML, relative to the folder)"
+        )
+    arena = load_dataclass(ArenaSection, arena_table)
+    arena_file = file.parent / arena.file
+    if not arena_file.exists():
+        raise arena_table.error("file", f"arena file '{arena.file}' not found")
+    robot_table = doc.table("robot")
+    if not isinstance(robot_table.data.get("noise", {}), dict):
+        raise robot_table.error("noise", "'noise' must be a table of standard deviations")
+    robot = load_dataclass(RobotSection, robot_table)
+    for key in robot.noise:
+        if key not in Noise.__dataclass_fields__:
+            raise robot_table.error(
+                "noise",
+                f"unknown noise key '{key}' (known: {', '.join(Noise.__dataclass_fields__)})",
+            )
+    behaviors_table = doc.table("behaviors")
+    behaviors = load_dataclass(BehaviorsSection, behaviors_table)
+    warnings = []
+    for attr in ("module", "perception"):
+        value = getattr(behaviors, attr)
+        name, sep, rest = (value or "").partition(":")
+        if name in MOVED_MODULES:
+            setattr(behaviors, attr, MOVED_MODULES[name] + sep + rest)
+            line, _ = behaviors_table.where(attr)
+            warnings.append(
+                f"{file}:{line}: '{name}' moved to '{MOVED_MODULES[name]}'; "
+                "this scenario still runs, please update it"
+            )
+    recognition_table = doc.table("recognition")
+    recognition = load_dataclass(RecognitionSection, recognition_table)
+    chronicles = []
+    for c in recognition.chronicles:
+        cp = file.parent / c
+        if not cp.exists():
+            raise recognition_table.error("chronicles", f"chronicle file '{c}' not found")
+        chronicles.append(cp)
+    if meta.seconds <= 0:
+        raise meta_table.error("seconds", "'seconds' must be a positive number")
+    return Scenario(
+        path=file,
+        doc=doc,
+        name=meta.name if meta.name is not None else file.parent.name,
+        seconds=meta.seconds,
+        seed=meta.seed,
+        domain=domain,
+        arena_file=arena_file,
+        start=arena.start,
+        noise=dict(robot.noise),
+        behaviors=behaviors,
+        chronicles=chronicles,
+        warnings=warnings,
+    )

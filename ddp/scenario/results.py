@@ -1,0 +1,181 @@
+"""What a run leaves: ``run.json`` (written here) and the run directory read back as a
+:class:`ScenarioRun` (polars frames and helpers for assertions)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ddp.errors import InputError
+from ddp.runtime.loop import LoopResult, RunStatus
+
+if TYPE_CHECKING:
+    from ddp.scenario.assembly import Parts
+    from ddp.scenario.config import Scenario
+
+
+def default_run_dir(scenario: Scenario, seed: int) -> Path:
+    """``runs/<scenario>-seed<N>`` under the current directory."""
+    return Path("runs") / f"{scenario.name}-seed{seed}"
+
+
+@dataclass
+class ScenarioRun:
+    """The outcome of a run, read back from its run directory (polars frames)."""
+
+    run_dir: Path
+    scenario: str
+    seed: int
+    seconds: float
+    status: RunStatus
+    activations: Any
+    truth: Any
+    facts: Any
+    plan_events: list[dict]
+    summary: dict[str, Any]
+    events: list[dict] = field(default_factory=list)  # facts.jsonl, every key
+
+    @classmethod
+    def load(cls, run_dir: str | Path) -> ScenarioRun:
+        import polars as pl
+
+        d = Path(run_dir)
+        if not (d / "run.json").exists():
+            raise InputError(d / "run.json", "no run.json: the run did not finish")
+        meta = json.loads((d / "run.json").read_text())
+        events = []
+        if (d / "facts.jsonl").exists():
+            events = [
+                json.loads(line) for line in (d / "facts.jsonl").read_text().splitlines() if line
+            ]
+        facts = pl.DataFrame(
+            {
+                "time": [float(e.get("time", math.nan)) for e in events],
+                "event": [str(e.get("event", "")) for e in events],
+                "fact": [str(e.get("fact", "")) for e in events],
+                "chronicle": [str(e.get("chronicle", "")) for e in events],
+            },
+            schema={
+                "time": pl.Float64,
+                "event": pl.String,
+                "fact": pl.String,
+                "chronicle": pl.String,
+            },
+        )
+        plan = []
+        if (d / "plan.jsonl").exists():
+            plan = [
+                json.loads(line) for line in (d / "plan.jsonl").read_text().splitlines() if line
+            ]
+        return cls(
+            run_dir=d,
+            scenario=meta.get("scenario", ""),
+            seed=int(meta.get("seed", 0)),
+            seconds=float(meta.get("seconds", 0.0)),
+            status=RunStatus(meta["status"]),
+            activations=pl.read_parquet(d / "activations.parquet"),
+            truth=pl.read_parquet(d / "truth.parquet"),
+            facts=facts,
+            plan_events=plan,
+            summary=meta.get("summary", {}),
+            events=events,
+        )
+
+    # -- helpers for assertions ------------------------------------------------------
+    def first_time(self, signal: str, above: float = 0.8, after: float = 0.0) -> float | None:
+        """First time ``signal`` is >= ``above`` (at or after ``after``), or None."""
+        import polars as pl
+
+        hit = self.activations.filter((pl.col("time") >= after) & (pl.col(signal) >= above))
+        return None if hit.is_empty() else float(hit["time"][0])
+
+    def last_time(self, signal: str, above: float = 0.8) -> float | None:
+        import polars as pl
+
+        hit = self.activations.filter(pl.col(signal) >= above)
+        return None if hit.is_empty() else float(hit["time"][-1])
+
+    def fraction_high(
+        self, signal: str, above: float = 0.8, start: float = 0.0, end: float | None = None
+    ) -> float:
+        """Share of ticks in [start, end] with ``signal`` >= ``above``."""
+        import polars as pl
+
+        end = math.inf if end is None else end
+        window = self.activations.filter((pl.col("time") >= start) & (pl.col("time") <= end))
+        if window.is_empty():
+            return 0.0
+        return float((window[signal] >= above).mean())
+
+    def region_at(self, t: float) -> str:
+        import polars as pl
+
+        row = self.truth.filter(pl.col("time") <= t + 1e-9).tail(1)
+        return str(row["region"][0]) if not row.is_empty() else str(self.truth["region"][0])
+
+    def first_time_in(self, region: str) -> float | None:
+        import polars as pl
+
+        hit = self.truth.filter(pl.col("region") == region)
+        return None if hit.is_empty() else float(hit["time"][0])
+
+    def time_in_region(self, name: str) -> float:
+        """Seconds spent in region ``name``."""
+        import polars as pl
+
+        n = self.truth.filter(pl.col("region") == name).height
+        dt = float(self.truth["time"][1] - self.truth["time"][0]) if self.truth.height > 1 else 0.0
+        return n * dt
+
+    def longest_contact_s(self) -> float:
+        """Longest stretch of consecutive ticks in contact with a wall or obstacle."""
+        c = self.truth["contact"].to_list()
+        best = run = 0
+        for x in c:
+            run = run + 1 if x else 0
+            best = max(best, run)
+        dt = float(self.truth["time"][1] - self.truth["time"][0]) if self.truth.height > 1 else 0.0
+        return best * dt
+
+    def recognized(self, fact: str | None = None) -> list[dict]:
+        rows = self.facts.filter(self.facts["event"] == "recognized").to_dicts()
+        return [
+            r for r in rows if fact is None or r["fact"] == fact or r["fact"].startswith(fact + "(")
+        ]
+
+    def at(self, t: float) -> dict[str, Any]:
+        """Activations and truth of the tick nearest to ``t``."""
+        i = min(max(round(t / float(self.activations["time"][1])), 0), self.activations.height - 1)
+        return {**self.activations.row(i, named=True), **self.truth.row(i, named=True)}
+
+
+def write_run_json(parts: Parts, result: LoopResult) -> dict:
+    """Write ``run.json``: the loop's outcome, recognitions, final region, and what each
+    hook reports (``summary(state)``, ``run_meta(state)``: e.g. the goal's status)."""
+    state = parts.loop.state
+    facts = state.events.events
+    summary: dict[str, Any] = {
+        "ticks": result.ticks,
+        "time_s": result.time_s,
+        "stop_reason": result.stop_reason,
+        "recognized": [e.get("fact") for e in facts if e.get("event") == "recognized"],
+        "final_region": parts.world.truth().region,
+        "warnings": parts.warnings,
+    }
+    meta: dict[str, Any] = {
+        "scenario": parts.scenario.name,
+        "seed": parts.seed,
+        "seconds": result.time_s,
+        "status": result.status,
+        "summary": summary,
+    }
+    for hook in parts.loop.hooks:
+        if hasattr(hook, "summary"):
+            summary.update(hook.summary(state))
+        if hasattr(hook, "run_meta"):
+            meta.update(hook.run_meta(state))
+    (parts.run_dir / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
