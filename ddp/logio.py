@@ -58,11 +58,13 @@ def read_log(path: str | Path) -> ActivationLog:
         raise InputError(
             path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})"
         )
+    import polars as pl
+    import pyarrow as pa
+
     try:
         frame = _read_frame(path, suffix)
-    except InputError:
-        raise
-    except Exception as exc:  # a corrupt or foreign file: report it as bad input
+    except (pl.exceptions.PolarsError, pa.ArrowException, OSError, UnicodeDecodeError) as exc:
+        # a corrupt or foreign file (what the readers raise for it): bad input
         raise InputError(path, f"cannot read {suffix[1:]} log: {exc}") from None
     return validate_frame(frame, path)
 

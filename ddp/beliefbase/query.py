@@ -13,6 +13,7 @@ from functools import lru_cache
 from lark import Lark, Token, Transformer, UnexpectedInput
 
 from ddp.beliefbase.atoms import Atom
+from ddp.errors import DDPError
 
 GRAMMAR = r"""
 line: [at] command "."?
@@ -35,8 +36,10 @@ NUMBER: /[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?/
 """
 
 
-class QueryError(ValueError):
+class QueryError(DDPError, ValueError):
     """A malformed query or shell line; ``col`` is 1-based."""
+
+    exit_code = 2
 
     def __init__(self, message: str, col: int = 1) -> None:
         self.col = col

@@ -10,6 +10,7 @@ from typing import Any
 
 from ddp.beliefbase.atoms import Atom
 
+
 class BeliefEvent(StrEnum):
     """The kinds of belief events written to ``facts.jsonl``."""
 

@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ddp.errors import DDPError
 from ddp.planning.detours import without_detours
 from ddp.planning.pddl_files import quiet_environment, read_problem
 from ddp.planning.result import PlanResult, PlanStatus
@@ -38,7 +39,7 @@ _engines: dict[str, Any] = {}
 _validators: dict[Any, Any] = {}
 
 
-class UnknownPlanner(ValueError):
+class UnknownPlanner(DDPError, ValueError):
     """The planner name is not one unified-planning knows; ``names`` lists those it does."""
 
     def __init__(self, name: str, names: list[str]) -> None:
@@ -122,7 +123,7 @@ def action_to_pddl(action: Any) -> str:
     return "(" + " ".join(words) + ")"
 
 
-class PlanTextError(ValueError):
+class PlanTextError(DDPError, ValueError):
     """An action in PDDL syntax that is not one of the problem's: not ``(name arg ...)``,
     an unknown action or object, the wrong number or types of arguments."""
 

@@ -9,9 +9,28 @@ For every behavior b, with on-force ``on``, off-force ``off`` (1/s), timescale f
 The first two terms drive α toward on/(on + off) at rate on + off: a first-order low-pass
 of the forces. The bistable term has stable points 0 and 1 and an unstable one at β;
 it pushes α softly to the nearer bound and is damped when the forces are strong, so the
-forces decide and the ground form only adds hysteresis: a weak on-force (below about
-k_bi·β) cannot lift α from 0. Integration is explicit Euler at ``dt_s`` with α clipped
-to [0, 1]; stable while dt·(on + off + |I|) <= 2 (at 40 Hz: rates up to 80/s).
+forces decide and the ground form only adds hysteresis. With the off-force 0 the rate
+is (1 − α)·[on + k_bi·α(α − β)/(1 + on)], whose bracket is smallest at α = β/2: a
+constant on-force lifts α from 0 to 1 only when on·(1 + on) > k_bi·β²/4, that is
+on > 0.161 with the defaults (k_bi = 3, β = 0.5); a weaker one leaves α at the lower
+root of on·(1 + on) + k_bi·α(α − β) = 0 (0.179 for on = 0.15).
+
+>>> def settle(on, off=0.0, alpha=0.0, influence=None, seconds=20.0):
+...     a = np.array([alpha])
+...     for _ in range(round(seconds * 40)):
+...         rate = activation_rate(a, np.array([on]), np.array([off]), np.ones(1), Dynamics(),
+...                                influence)
+...         a = euler_step(a, rate, 1 / 40)
+...     return round(float(a[0]), 3)
+>>> settle(0.2), settle(0.15)              # either side of the ground form's threshold
+(1.0, 0.179)
+>>> settle(0.0, alpha=0.4), settle(0.0, alpha=0.6)   # no forces: to the nearer bound
+(0.0, 1.0)
+>>> settle(2.0, off=2.0)                   # balanced forces: the low-pass settles at 1/2
+0.5
+
+Integration is explicit Euler at ``dt_s`` with α clipped to [0, 1]; stable while
+dt·(on + off + |I|) <= 2 (at 40 Hz: rates up to 80/s).
 """
 
 from __future__ import annotations
@@ -48,7 +67,15 @@ def activation_rate(
 
 
 def oct_term(alpha: np.ndarray, influence: np.ndarray) -> np.ndarray:
-    """Operator coupling term, eq. 12: |I| (sign⁺(I) − α)."""
+    """Operator coupling term, eq. 12: |I| (sign⁺(I) − α).
+
+    It pulls α toward 1 for a stimulating operator (I > 0), toward 0 for a muting one
+    (I < 0), at rate |I|, and is nothing for I = 0:
+
+    >>> a = np.array([0.25, 0.25, 0.25])
+    >>> oct_term(a, np.array([4.0, -4.0, 0.0])) + 0.0  # (+ 0.0: no negative zero)
+    array([ 3., -1.,  0.])
+    """
     return np.abs(influence) * ((influence > 0).astype(float) - alpha)
 
 

@@ -24,9 +24,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
+from ddp.errors import DDPError
 
-class BehaviorDefinitionError(ValueError):
+
+class BehaviorDefinitionError(DDPError, ValueError):
     """A behavior inventory that breaks the DD rules (levels, reads, names)."""
+
+    exit_code = 2
 
 
 class Behavior:

@@ -12,10 +12,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ddp.command import DT_S, Command
 from ddp.runtime.activation import Dynamics, activation_rate, euler_step
 from ddp.runtime.behavior import Behavior, BehaviorDefinitionError, LowLevelBehavior
 from ddp.runtime.mixer import STOP_EPSILON, MotorController, mix
-from ddp.command import DT_S, Command
 
 
 class Perception(Protocol):

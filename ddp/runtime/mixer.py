@@ -19,7 +19,18 @@ STOP_EPSILON = 1e-3
 def mix(
     alpha: Sequence[float], targets: Sequence[Sequence[float]], epsilon: float = STOP_EPSILON
 ) -> tuple[float, float]:
-    """Blend LLB targets (direction, velocity) by activation; plain floats (a handful of LLBs)."""
+    """Blend LLB targets (direction, velocity) by activation; plain floats (a handful of LLBs).
+
+    Every activation near zero: the stop target wins; one LLB fully active: its target,
+    up to ε; two equally active: the mean of their targets.
+
+    >>> mix([0.0, 0.0], [(1.0, 0.5), (-1.0, 0.3)])
+    (0.0, 0.0)
+    >>> [round(x, 3) for x in mix([1.0, 0.0], [(0.4, 0.5), (-1.0, 0.3)])]
+    [0.4, 0.5]
+    >>> [round(x, 3) for x in mix([0.5, 0.5], [(0.4, 0.5), (-1.0, 0.3)])]
+    [-0.3, 0.4]
+    """
     total = float(sum(alpha)) + epsilon
     direction = sum(a * t[0] for a, t in zip(alpha, targets, strict=True)) / total
     velocity = sum(a * t[1] for a, t in zip(alpha, targets, strict=True)) / total

@@ -64,8 +64,9 @@ def behaviors_of(scenario: Scenario) -> tuple[Callable[..., list], Callable[...,
         if b.module is None or b.factory is None:
             key = "factory" if b.factory is None else "module"
             raise scenario.table("behaviors").error(
-                None, f"[behaviors] names a {'module' if key == 'factory' else 'factory'}: "
-                f"give '{key}' too"
+                None,
+                f"[behaviors] names a {'module' if key == 'factory' else 'factory'}: "
+                f"give '{key}' too",
             )
         factory = _import(scenario, f"{b.module}:{b.factory}", "module", "factory")
     perception = scenario.domain.perception
@@ -164,7 +165,9 @@ def build(
             clock=clock,
         )
         loop.state.on_event = on_event
-        parts = Parts(scenario, world, engine, loop, run_dir, seed, warnings=list(scenario.warnings))
+        parts = Parts(
+            scenario, world, engine, loop, run_dir, seed, warnings=list(scenario.warnings)
+        )
         if recognize and scenario.chronicles:
             parts.recognition = RecognitionHook(
                 scenario.chronicles, engine.behavior_names, world.dt_s
@@ -234,6 +237,3 @@ def load_scenario_checked(path: str | Path) -> Scenario:
     if scenario.section(DELIBERATION) is not None:
         deliberation_config(scenario)
     return scenario
-
-
-

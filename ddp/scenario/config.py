@@ -138,7 +138,9 @@ def load_domain(module_name: str, where: Table) -> Domain:
         raise where.error("domain", f"cannot import domain '{module_name}': {exc}") from None
     domain = getattr(module, "DOMAIN", None)
     if not isinstance(domain, Domain):
-        raise where.error("domain", f"'{module_name}' has no DOMAIN (a ddp.executive.domain.Domain)")
+        raise where.error(
+            "domain", f"'{module_name}' has no DOMAIN (a ddp.executive.domain.Domain)"
+        )
     return domain
 
 

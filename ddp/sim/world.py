@@ -49,8 +49,6 @@ class Readings(NamedTuple):
     laser_fresh: bool = True  # a new laser scan this tick
 
 
-
-
 def wrap_angle(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 

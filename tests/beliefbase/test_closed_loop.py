@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import OFFICE_RULES, ROOT
+from support import OFFICE_RULES, ROOT
 
 import ddp
 from ddp.beliefbase import BeliefBase

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from conftest import OFFICE_RULES, RUN_DIR, chronicle
+from support import OFFICE_RULES, RUN_DIR, chronicle
 
 from ddp.beliefbase import BeliefBase, Source
 from ddp.beliefbase.runlog import fact_events, load_run, replay

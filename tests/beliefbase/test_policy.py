@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import OFFICE_RULES, chronicle
+from support import OFFICE_RULES, chronicle
 
 from ddp.beliefbase import Atom, BeliefBase, Source
 from ddp.errors import InputError

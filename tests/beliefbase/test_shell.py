@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from conftest import RUN_DIR, chronicle
+from support import RUN_DIR, chronicle
 
 from ddp.beliefbase import Shell
 from ddp.beliefbase.query import QueryError, parse_line

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from ddp.errors import InputError
 from ddp.domains.office.faults import edit_world, parse_cli_fault
+from ddp.errors import InputError
 from ddp.scenario import deliberation_config, load_scenario
 
 MISSION = Path(__file__).resolve().parents[2] / "examples" / "mail_delivery"

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from ddp.domains.office.behaviors import INVENTORY, office_behaviors
 from ddp.runtime.behavior import BehaviorDefinitionError, HighLevelBehavior, LowLevelBehavior
 from ddp.runtime.engine import Engine
-from ddp.domains.office.behaviors import INVENTORY, office_behaviors
 
 
 class Go(LowLevelBehavior):
@@ -46,7 +46,12 @@ def test_hlb_may_not_be_modulated_by_a_lower_level():
 
 
 def test_same_and_higher_level_reads_are_allowed():
-    Engine([Go(), Turn(), Mood()])  # LLB reads HLB: fine
+    engine = Engine([Go(), Turn(), Mood()])  # an LLB reading an HLB: fine
+    assert engine.behavior_names == ["Go", "Turn", "Mood"]
+    assert engine.levels.tolist() == [0, 0, 1]
+    for _ in range(80):  # the HLB rises first, then lifts the LLB that reads it
+        engine.step({"go": 0.0, "mood": 5.0})
+    assert engine.activation("Mood") > 0.9 and engine.activation("Turn") > 0.9
 
 
 def test_unknown_read_and_duplicate_names_are_rejected():

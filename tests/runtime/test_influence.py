@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from ddp.domains.office.behaviors import office_behaviors
 from ddp.errors import InputError
 from ddp.runtime.influence import InfluenceMatrix
-from ddp.domains.office.behaviors import office_behaviors
 
 NAMES = [b.name for b in office_behaviors()]
 GOOD = """# rows: behaviors; columns: operator schemas

@@ -8,8 +8,8 @@ come from :class:`ddp.domains.office.percepts.OfficePerception`.
 
 from __future__ import annotations
 
-from ddp.runtime.behavior import Behavior, HighLevelBehavior, LowLevelBehavior
 from ddp.domains.office.percepts import OfficePercepts as P
+from ddp.runtime.behavior import Behavior, HighLevelBehavior, LowLevelBehavior
 
 MEDIUM_SPEED = 0.3
 WALL_SPEED = 0.35

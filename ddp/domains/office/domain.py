@@ -38,7 +38,9 @@ def parse_localization(table: Table) -> LocalizationOptions:
         and all(isinstance(r, int | float) and not isinstance(r, bool) for r in radius)
         and 0 < radius[0] <= radius[1]
     ):
-        raise table.error("at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave")
+        raise table.error(
+            "at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave"
+        )
     margin = data.get("corridor_margin_m", 0.3)
     if margin is not False and (
         isinstance(margin, bool) or not isinstance(margin, int | float) or margin < 0
