@@ -41,6 +41,23 @@ def resolve_scenario(scenario: Path | None) -> Path:
 )
 @click.option("--seed", type=int, default=None, help="Random seed (default: the scenario's).")
 @click.option(
+    "--arena",
+    type=click.Path(path_type=Path, dir_okay=False),
+    default=None,
+    help="Run on this arena (floor plan) instead of the scenario's.",
+)
+@click.option(
+    "--start", default=None, metavar="NAME", help="Start pose of the arena (a [[starts]] name)."
+)
+@click.option(
+    "--deliver",
+    "deliveries",
+    multiple=True,
+    metavar="LETTER=ROOM",
+    help="Office errand (repeatable): a letter and its room, or LETTER=FROM->ROOM to pick "
+    "it up first; replaces the scenario's [errand].",
+)
+@click.option(
     "--out",
     type=click.Path(path_type=Path),
     default=None,
@@ -78,6 +95,9 @@ def run(
     scenario: Path | None,
     seconds: float | None,
     seed: int | None,
+    arena: Path | None,
+    start: str | None,
+    deliveries: tuple[str, ...],
     out: Path | None,
     no_plots: bool,
     gif: bool,
@@ -114,6 +134,14 @@ def run(
 
     console = Console(stderr=True)
     sc = load_scenario(resolve_scenario(scenario))
+    if arena is not None:
+        if not arena.exists():
+            raise InputError(arena, "no such arena file")
+        sc.arena_file = arena
+    if deliveries:
+        if "errand" not in sc.domain.sections:
+            raise InputError("--deliver", f"domain '{sc.domain.name}' has no errands")
+        sc.override("errand", "deliver", list(deliveries))
     parse_fault = sc.domain.parse_fault
     fault_values: dict[str, object] = {}
     for text in faults:
@@ -133,7 +161,13 @@ def run(
 
     skip = ("deliberation", "faults") if no_deliberation else ()
     parts = prepare(
-        sc, seed=seed, out=out, faults=fault_values, on_event=on_event, skip_sections=skip
+        sc,
+        seed=seed,
+        out=out,
+        faults=fault_values,
+        on_event=on_event,
+        skip_sections=skip,
+        start=start,
     )
     run_dir = parts.run_dir
     secs = sc.seconds if seconds is None else seconds
@@ -187,5 +221,7 @@ def run(
         session().run(paused=False)
     if result.status == RunStatus.INTERRUPTED:
         return 130
-    goal_status = meta["summary"].get("goal_status")
-    return 0 if goal_status in (None, GoalStatus.REACHED) else 1
+    summary = meta["summary"]
+    if summary.get("false_claims"):
+        return 1  # the robot believes it did what ground truth says it did not
+    return 0 if summary.get("goal_status") in (None, GoalStatus.REACHED) else 1

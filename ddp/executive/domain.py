@@ -61,6 +61,9 @@ class Domain:
     sections: Mapping[str, Section] = field(default_factory=dict)
     # ``--fault NAME[=VALUE]`` on the command line -> (section key, value) of [faults]
     parse_fault: Callable[[str], tuple[str, Any]] | None = None
+    # (scenario, arena, start pose name) -> PDDL problem text, for a [deliberation] that
+    # names no problem (the office: from the floor plan and the [errand])
+    generate_problem: Callable[[Any, Any, str], str] | None = None
 
     def behavior_names(self) -> list[str]:
         return [b.name for b in self.behaviors()]

@@ -131,13 +131,16 @@ def build(
         if scenario.section(name) is not None and name not in skip
     }
     arena = load_arena(scenario.arena_file)
+    start = start or scenario.start
+    if DELIBERATION not in skip:
+        _generate_problem(scenario, arena, start, run_dir)
     if noise is None:
         noise = replace(Noise(), **scenario.noise)
     for section in sections.values():
         if section.edit_world is not None:
             arena, noise = section.edit_world(scenario, arena, noise)
     factory, perception_cls = behaviors_of(scenario)
-    world = World(arena, seed=seed, noise=noise, start=start or scenario.start)
+    world = World(arena, seed=seed, noise=noise, start=start)
     try:
         perception = (
             perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
@@ -186,6 +189,21 @@ def build(
         world.close()
         raise
     return parts
+
+
+def _generate_problem(scenario: Scenario, arena: Any, start: str, run_dir: Path) -> None:
+    """A [deliberation] without a problem: the domain makes one from the floor plan
+    (written to the run directory as problem.pddl, so the run shows what it planned on)."""
+    table = scenario.table(DELIBERATION)
+    if not table.present or "problem" in table.data:
+        return
+    make = scenario.domain.generate_problem
+    if make is None:
+        raise table.error(None, "[deliberation] needs 'problem' (this domain makes none)")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    path = (run_dir / "problem.pddl").resolve()
+    path.write_text(make(scenario, arena, start), encoding="utf-8")
+    scenario.override(DELIBERATION, "problem", str(path))
 
 
 def deliberation_config(scenario: Scenario) -> DeliberationConfig:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ddp.domains.office import faults
+from ddp.domains.office import errand, faults
 from ddp.domains.office.behaviors import office_behaviors
 from ddp.domains.office.localization import Door, OfficeLocalization
 from ddp.domains.office.percepts import OfficePerception
@@ -69,6 +69,10 @@ DOMAIN = Domain(
     localization_keys=frozenset({"at_door_m", "corridor_margin_m"}),
     parse_localization=parse_localization,
     operator_timeouts_s=OPERATOR_TIMEOUTS_S,
-    sections={"faults": Section(edit_world=faults.edit_world, hooks=faults.hooks_from_scenario)},
+    sections={
+        "faults": Section(edit_world=faults.edit_world, hooks=faults.hooks_from_scenario),
+        "errand": Section(hooks=errand.hooks_from_scenario),
+    },
     parse_fault=faults.parse_cli_fault,
+    generate_problem=errand.generate_problem,
 )

@@ -39,7 +39,8 @@ class OfficeProblem:
     name: str
     rooms: tuple[str, ...]
     doors: tuple[str, ...]
-    letters: dict[str, tuple[str, str]]  # letter -> (room it lies in, destination room)
+    # letter -> (room it lies in, or None when the robot carries it; destination room)
+    letters: dict[str, tuple[str | None, str]]
     start: str = "corridor"  # "corridor", or a room the robot starts in
     blocked: tuple[str, ...] = ()  # doors that cannot be passed
 
@@ -48,7 +49,8 @@ class OfficeProblem:
         facts += [f"(door-of {d} {r})" for d, r in zip(self.doors, self.rooms, strict=True)]
         facts += [f"(blocked {d})" for d in self.blocked]
         for letter, (here, there) in self.letters.items():
-            facts += [f"(letter-at {letter} {here})", f"(destination {letter} {there})"]
+            holds = f"(carrying {letter})" if here is None else f"(letter-at {letter} {here})"
+            facts += [holds, f"(destination {letter} {there})"]
         return facts
 
     def goals(self) -> list[str]:
