@@ -116,6 +116,22 @@ PlanFn = Callable[[set[Atom], list[Atom]], Planned]
 
 
 @dataclass
+class Failure:
+    """A belief that came from a failed operator (e.g. ``Blocked(doore)`` after
+    ``go-in-rm(roome, doore)`` timed out): a hypothesis with its evidence.
+
+    It is retracted (``disproved``) when the failed operator's effects come about after
+    all, and retried (retracted, the operator tried again) up to ``failure_tries`` times.
+    """
+
+    atom: Atom
+    operator: str
+    disproved_by: frozenset[Atom]
+    since_s: float
+    tries: int = 1
+
+
+@dataclass
 class ExecutorConfig:
     # per operator schema; the domain supplies defaults (see ddp.scenario.domain.Domain)
     timeouts_s: Mapping[str, float] = field(default_factory=dict)
@@ -124,6 +140,9 @@ class ExecutorConfig:
     # (``?name`` = the operator's parameter of that name), e.g. ``Blocked(?d)``
     failure_beliefs: Mapping[str, Sequence[str]] = field(default_factory=dict)
     max_replans: int = 12
+    # how often an operator may fail on the same failure belief before it is final: a
+    # failure belief is a hypothesis, retracted to try again after the other goals
+    failure_tries: int = 2
 
     def timeout_for(self, schema: str) -> float:
         return float(self.timeouts_s.get(schema, self.default_timeout_s))
@@ -164,7 +183,9 @@ class Executor:
         self.reason = ""
         self.replans = 0
         self.plan_seconds: list[float] = []
-        self.failures: list[Atom] = []  # atoms believed because an operator failed
+        self.failed: dict[Atom, Failure] = {}  # atoms believed because an operator failed
+        self.tries: dict[Atom, int] = {}  # how often each failure belief came about
+        self.deferred: list[Atom] = []  # goals set aside while failure beliefs hold
         self._dirty = True
         self._pending: list[str] = []  # replan reasons waiting for the next step
         self._asserting = False
@@ -188,6 +209,12 @@ class Executor:
     # -- the step ------------------------------------------------------------------------
     def step(self, time_s: float) -> None:
         """Called every tick: cheap unless the beliefs changed or a time-out fired."""
+        if self.status == GoalStatus.UNREACHABLE and self._dirty and self.failed:
+            # unreachable because of a failure belief: disproved, the goals are back
+            self._dirty = False
+            if self._disprove(time_s, set(self.beliefs.atoms())):
+                self.status = GoalStatus.RUNNING
+                self._pending.append("a failure belief was disproved")
         if self.status in FINAL_GOAL_STATUSES:
             return
         if self.current is not None and not self._dirty and not self._pending:
@@ -202,9 +229,18 @@ class Executor:
             if not self._decide(time_s):
                 break
 
+    @property
+    def failures(self) -> list[Atom]:
+        """The failure beliefs held now, oldest first."""
+        return list(self.failed)
+
     def _decide(self, time_s: float) -> bool:
         """One decision; True when something changed that needs another look."""
         believed = set(self.beliefs.atoms())
+        if self.failed and self._disprove(time_s, believed):
+            return True
+        if self.deferred and self._active_goals_hold(believed):
+            return self._retry(time_s, "the other goals hold")
         if self._pending:
             reason = "; ".join(self._pending)
             self._pending.clear()
@@ -251,7 +287,7 @@ class Executor:
                 return self._replan(time_s, f"serious change: {rest}", believed)
             return False
         if self.index >= len(self.steps):
-            missing = [str(g) for g in self.goals if g not in believed]
+            missing = [str(g) for g in self._active_goals() if g not in believed]
             return self._replan(
                 time_s, f"plan done but goal not reached: {', '.join(missing)}", believed
             )
@@ -263,6 +299,77 @@ class Executor:
     def _goal_holds(self, believed: set[Atom]) -> bool:
         return all(g in believed for g in self.goals)
 
+    def _active_goals(self) -> list[Atom]:
+        return [g for g in self.goals if g not in self.deferred]
+
+    def _active_goals_hold(self, believed: set[Atom]) -> bool:
+        return all(g in believed for g in self._active_goals())
+
+    # -- failure beliefs as hypotheses ---------------------------------------------------
+    def _disprove(self, time_s: float, believed: set[Atom]) -> bool:
+        """Retract failure beliefs whose failed operator's effects hold after all (the
+        robot got into the room whose door was believed blocked)."""
+        gone = [f for f in self.failed.values() if f.disproved_by and f.disproved_by <= believed]
+        for f in gone:
+            del self.failed[f.atom]
+            held = ", ".join(map(str, sorted(f.disproved_by)))
+            self._retract_failure(f, time_s, f"disproved: {held} holds")
+        return bool(gone)
+
+    def _retract_failure(self, f: Failure, time_s: float, reason: str) -> None:
+        self._asserting = True
+        try:
+            self.beliefs.retract(f.atom, time_s, reason)
+        finally:
+            self._asserting = False
+
+    def _final_failures(self) -> str:
+        return "; ".join(
+            f"{f.operator} failed {f.tries} time{'s' if f.tries > 1 else ''} ({f.atom})"
+            for f in self.failed.values()
+        )
+
+    def _retryable(self) -> list[Failure]:
+        return [f for f in self.failed.values() if f.tries < self.config.failure_tries]
+
+    def _retry(self, time_s: float, why: str) -> bool:
+        """Retract the failure beliefs that have tries left and plan for every goal again;
+        without any, the deferred goals are unreachable."""
+        retry = self._retryable()
+        if not retry:
+            goals = ", ".join(map(str, self.deferred)) or ", ".join(map(str, self.goals))
+            return self._unreachable(time_s, f"{goals} unreachable: {self._final_failures()}")
+        for f in retry:
+            del self.failed[f.atom]
+            self._retract_failure(
+                f, time_s, f"retry {f.tries + 1} of {self.config.failure_tries}: {why}"
+            )
+        names = ", ".join(str(f.atom) for f in retry)
+        self.deferred.clear()
+        self._pending.append(f"{why}: retrying without {names}")
+        return True
+
+    def _defer(self, time_s: float, reason: str, believed: set[Atom]) -> bool:
+        """No plan for every goal while failure beliefs hold: plan for all but one goal (the
+        others' errands first); True if such a plan was found and taken."""
+        active = [g for g in self._active_goals() if g not in believed]
+        if len(active) < 2:
+            return False
+        for g in reversed(active):
+            trial = [x for x in self._active_goals() if x != g]
+            result = self.plan_fn(believed, trial)
+            self.plan_seconds.append(result.seconds)
+            if result.solved:
+                self.deferred.append(g)
+                failing = ", ".join(map(str, self.failed))
+                self._log_plan(
+                    time_s, f"{reason}; deferred {g} while believing {failing}", result, trial
+                )
+                self.steps, self.index, self.current = list(result.steps), 0, None
+                self.status = GoalStatus.RUNNING
+                return True
+        return False
+
     def _reaches_goal(self, steps: Sequence[GroundOperator], state: set[Atom]) -> str | None:
         """None if ``steps`` run from ``state`` and reach the goal, else why not."""
         broken = project(steps, state)
@@ -271,7 +378,7 @@ class Executor:
             return f"{steps[i].name} needs {', '.join(missing)}"
         for s in steps:
             state = s.apply(state)
-        missing = [str(g) for g in self.goals if g not in state]
+        missing = [str(g) for g in self._active_goals() if g not in state]
         return f"the plan no longer reaches {', '.join(missing)}" if missing else None
 
     @staticmethod
@@ -381,7 +488,8 @@ class Executor:
             for key in sorted(binding, key=len, reverse=True):
                 text = text.replace(key, binding[key])
             atom = Atom.parse(text)
-            self.failures.append(atom)
+            self.tries[atom] = self.tries.get(atom, 0) + 1
+            self.failed[atom] = Failure(atom, op.name, op.add, time_s, self.tries[atom])
             self.beliefs.assert_external(atom, time_s, source)
 
     def _replan(self, time_s: float, reason: str, believed: set[Atom], first: bool = False) -> bool:
@@ -393,29 +501,40 @@ class Executor:
                 return self._unreachable(
                     time_s, f"gave up after {self.config.max_replans} replans ({reason})"
                 )
-        result = self.plan_fn(believed, list(self.goals))
+        goals = self._active_goals()
+        result = self.plan_fn(believed, goals)
         self.plan_seconds.append(result.seconds)
+        self._log_plan(
+            time_s, "initial plan" if first and reason == "initial plan" else reason, result, goals
+        )
+        if not result.solved:
+            if self.failed and self._defer(time_s, reason, believed):
+                return True
+            why = f"{result.planner}: {result.status}: {result.message or 'no plan'}"
+            if self.failed:
+                why += " (believing " + ", ".join(map(str, self.failures)) + ")"
+                if self._retryable():
+                    return self._retry(time_s, why)
+                why += "; " + self._final_failures()
+            return self._unreachable(time_s, why)
+        self.steps, self.index, self.current = list(result.steps), 0, None
+        self.status = GoalStatus.RUNNING
+        return True
+
+    def _log_plan(self, time_s: float, reason: str, result: Planned, goals: list[Atom]) -> None:
         event = {
             "time": time_s,
             "event": PLAN,
-            "reason": "initial plan" if first and reason == "initial plan" else reason,
+            "reason": reason,
             "status": result.status,
             "plan": [s.name for s in result.steps],
-            "goals": [str(g) for g in self.goals],
+            "goals": [str(g) for g in goals],
             "planner": result.planner,
             "seconds": round(result.seconds, 6),
         }
         if result.message:
             event["message"] = result.message
         self.log(event)
-        if not result.solved:
-            why = f"{result.planner}: {result.status}: {result.message or 'no plan'}"
-            if self.failures:
-                why += " (believing " + ", ".join(map(str, self.failures)) + ")"
-            return self._unreachable(time_s, why)
-        self.steps, self.index, self.current = list(result.steps), 0, None
-        self.status = GoalStatus.RUNNING
-        return True
 
     def _unreachable(self, time_s: float, reason: str) -> bool:
         self.steps, self.index, self.current = [], 0, None

@@ -63,11 +63,14 @@ class Harness:
         self.events: list[dict] = []
         self.influence: list[np.ndarray | None] = []
         self.calls: list[set[Atom]] = []
-        scripted = list(plans)
+        scripted = [] if callable(plans) else list(plans)
 
         def plan_fn(believed, goal):
             self.calls.append(set(believed))
-            actions = scripted.pop(0) if scripted else None
+            if callable(plans):  # a planner of the test's own: (believed, goals) -> actions
+                actions = plans(believed, goal)
+            else:
+                actions = scripted.pop(0) if scripted else None
             if actions is None:
                 return Planned("unsolvable", [], "fake", 0.01, "no plan")
             return Planned("solved", [ground(problem, a) for a in actions], "fake", 0.01)
@@ -186,6 +189,7 @@ def test_timeout_replans_with_the_failure_believed(problem) -> None:
         [PLAN, second, None],
         timeouts_s={"go-to-door": 20.0, "go-in-rm": 10.0},
         failure_beliefs={"go-in-rm": ["Blocked(?d)"]},
+        failure_tries=1,  # no retry: the first failure is final
     )
     h.step(0.0)
     h.step(19.9)
@@ -200,7 +204,71 @@ def test_timeout_replans_with_the_failure_believed(problem) -> None:
     assert Atom.parse("Blocked(doorb)") in h.calls[-1], "the replan sees the failure"
     last = h.events[-1]
     assert last["event"] == "goal_unreachable" and "unsolvable" in last["reason"]
+    assert "go-in-rm(roomb, doorb) failed 1 time (Blocked(doorb))" in last["reason"]
     assert h.executor.status == "unreachable" and h.influence[-1] is None
+
+
+FAILING = {"timeouts_s": {"go-in-rm": 10.0}, "failure_beliefs": {"go-in-rm": ["Blocked(?d)"]}}
+
+
+def test_a_failure_belief_is_retried_before_it_is_final(problem) -> None:
+    h = Harness(problem, START, [PLAN, None, PLAN, None], **FAILING)  # failure_tries = 2
+    h.step(0.0)
+    h.step(1.0, add=["At(doorb)", "CloseTo(roomb)"])  # go-to-door done: go-in-rm runs
+    h.step(11.5)  # go-in-rm timed out: Blocked(doorb), no plan, so retry without it
+    assert h.beliefs.log[:2] == [("asserted", "Blocked(doorb)"), ("retracted", "Blocked(doorb)")]
+    assert h.executor.operator.name == "go-in-rm(roomb, doorb)"  # tried again
+    assert h.executor.status == "running"
+    h.step(22.0)  # fails again: now final
+    assert h.beliefs.log[-1] == ("asserted", "Blocked(doorb)")
+    last = h.events[-1]
+    assert last["event"] == "goal_unreachable"
+    assert "go-in-rm(roomb, doorb) failed 2 times (Blocked(doorb))" in last["reason"]
+    assert Atom.parse("Blocked(doorb)") in h.beliefs.set
+
+
+def test_a_failure_belief_is_dropped_when_the_operator_succeeds_after_all(problem) -> None:
+    h = Harness(
+        problem, START, [PLAN, None, ["(deliver letter1 roomb)"]], **FAILING, failure_tries=1
+    )
+    h.step(0.0)
+    h.step(1.0, add=["At(doorb)", "CloseTo(roomb)"])
+    h.step(11.5)  # go-in-rm timed out, no plan: unreachable while Blocked(doorb) is believed
+    assert h.executor.status == "unreachable"
+    # the robot got into roomb after all (e.g. pushed through): the door was not blocked
+    h.step(12.0, add=["InRoom(roomb)"], remove=["InCorridor", "CloseTo(roomb)"])
+    assert ("retracted", "Blocked(doorb)") in h.beliefs.log
+    assert h.executor.failed == {}
+    assert h.executor.status == "reached"  # replanned: deliver, done
+    assert Atom.parse("Delivered(letter1)") in h.beliefs.set
+
+
+def test_other_goals_first_while_a_failure_is_believed(problem) -> None:
+    goals = ("Delivered(letter1)", "Delivered(letter2)")
+    start = {*START, "Carrying(letter2)", "Destination(letter2, rooma)"}
+    both = [*PLAN, "(leave-rm roomb)", "(go-to-door rooma)", "(go-in-rm rooma doora)"]
+    both.append("(deliver letter2 rooma)")
+    only_a = ["(go-to-door rooma)", "(go-in-rm rooma doora)", "(deliver letter2 rooma)"]
+    blocked, letter1 = Atom.parse("Blocked(doorb)"), Atom.parse("Delivered(letter1)")
+
+    def planner(believed, wanted):  # roomb cannot be reached while its door is blocked
+        if blocked in believed:
+            return None if letter1 in wanted else only_a
+        return PLAN if Atom.parse("Delivered(letter2)") in believed else both
+
+    h = Harness(problem, start, planner, goals=goals, **FAILING)
+    h.step(0.0)
+    h.step(1.0, add=["At(doorb)", "CloseTo(roomb)"])
+    h.step(11.5)  # go-in-rm(roomb) failed: no plan for both, a plan for letter2 alone
+    deferred = [e for e in h.events if e["event"] == "plan" and "deferred" in e["reason"]]
+    assert len(deferred) == 1 and "deferred Delivered(letter1)" in deferred[0]["reason"]
+    assert deferred[0]["goals"] == ["Delivered(letter2)"]
+    assert h.executor.deferred == [Atom.parse("Delivered(letter1)")]
+    assert h.executor.operator.name == "go-to-door(rooma)"
+    # letter2 delivered: the deferred goal is retried without the failure belief
+    h.step(30.0, add=["Delivered(letter2)"], remove=["Carrying(letter2)", "CloseTo(roomb)"])
+    assert ("retracted", "Blocked(doorb)") in h.beliefs.log
+    assert h.executor.deferred == [] and h.executor.operator.name == "go-to-door(roomb)"
 
 
 def test_plan_that_cannot_reach_the_goal_is_replaced(problem) -> None:
@@ -265,6 +333,7 @@ def test_operator_that_went_elsewhere_fails(problem) -> None:
         START,
         [PLAN, None],
         failure_beliefs={"go-in-rm": ["Blocked(?d)"]},
+        failure_tries=1,
     )
     h.step(0.0)
     h.step(10.0, add=["At(doorb)", "CloseTo(roomb)"])

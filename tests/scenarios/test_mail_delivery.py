@@ -87,12 +87,16 @@ def test_goal_reached_on_the_way_skips_the_rest(ddp_run):
 
 @pytest.mark.parametrize("fault", ["door_closed", "door_blocked"])
 def test_impassable_door_makes_the_goal_unreachable(ddp_run, fault):
-    run = ddp_run(MISSION, seed=0, seconds=150, faults={fault: "doorb"})
+    """Blocked(doorb) is a hypothesis: retracted once to try again, final the second time."""
+    run = ddp_run(MISSION, seed=0, seconds=300, faults={fault: "doorb"})
     assert run.first_time_in("roomb") is None
-    assert fact_events(run, "asserted", "Blocked(doorb)"), "the failure is believed"
+    assert len(fact_events(run, "asserted", "Blocked(doorb)")) == 2, "believed, retried, again"
+    (retry,) = fact_events(run, "retracted", "Blocked(doorb)")
+    assert retry["reason"].startswith("retry 2 of 2")
     assert events(run, "replan"), "the failed operator leads to replanning"
     (unreachable,) = events(run, "goal_unreachable")
     assert "unsolvable" in unreachable["reason"] and "Blocked(doorb)" in unreachable["reason"]
+    assert "go-in-rm(roomb, doorb) failed 2 times" in unreachable["reason"]
     assert run.summary["goal_status"] == "unreachable"
     assert run.status == "stopped"
     assert run.longest_contact_s() < 2.0
@@ -101,15 +105,18 @@ def test_impassable_door_makes_the_goal_unreachable(ddp_run, fault):
 def test_time_out_at_a_closed_door_makes_the_goal_unreachable(ddp_run):
     """doorc closed too, so the robot cannot go elsewhere: go-in-rm(roomb, doorb) runs into
     its time-out, the failure is believed and the replan finds no plan."""
-    run = ddp_run(MISSION, seed=1, seconds=150, faults={"door_closed": ["doorb", "doorc"]})
-    (replan,) = events(run, "replan")
-    assert replan["reason"].startswith("time-out: go-in-rm(roomb, doorb) ran 40.0 s")
-    (blocked,) = fact_events(run, "asserted", "Blocked(doorb)")
-    assert blocked["source"] == {
-        "kind": "executor",
-        "operator": "go-in-rm(roomb, doorb)",
-        "why": "the operator failed",
-    }
+    run = ddp_run(MISSION, seed=1, seconds=300, faults={"door_closed": ["doorb", "doorc"]})
+    timeouts = [e for e in events(run, "replan") if e["reason"].startswith("time-out")]
+    assert timeouts and timeouts[0]["reason"].startswith(
+        "time-out: go-in-rm(roomb, doorb) ran 40.0 s"
+    )
+    blocked = fact_events(run, "asserted", "Blocked(doorb)")
+    assert len(blocked) == 2  # once, and once more after the retry
+    assert all(
+        b["source"]
+        == {"kind": "executor", "operator": "go-in-rm(roomb, doorb)", "why": "the operator failed"}
+        for b in blocked
+    )
     assert run.summary["goal_status"] == "unreachable"
     assert all(run.first_time_in(r) is None for r in ("roomb", "roomc"))
     assert run.longest_contact_s() < 2.0
