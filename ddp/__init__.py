@@ -1,12 +1,18 @@
 """DD&P: a Dual Dynamics behavior system and a deliberative layer working as peers.
 
-The front door for users is small; each subpackage is usable on its own:
+The front door for users is small (``run_scenario``, ``ScenarioRun``); the packages are
+layers, each importing only from those below it (the order is in pyproject.toml):
 
-- ``ddp.sim``: pymunk arenas, the robot, its sensors and ground truth;
-- ``ddp.runtime``: the DD engine, the closed loop, plan-as-advice execution, recording;
-- ``ddp.recognizer``: qualitative activations, chronicles, ASP compilation, clingo matching;
-- ``ddp.beliefbase``: facts with time and provenance, ASP rules, queries, the shell;
-- ``ddp.planning``: PDDL through unified-planning.
+- ``ddp.cli``: the ``ddp`` command; ``ddp.testing``: the pytest plugin;
+- ``ddp.scenario``: scenario files, the assembly of one closed loop, run results;
+- ``ddp.domains``: domain packages (``ddp.domains.office``: behaviors, percepts,
+  localization, faults, problems, floors);
+- ``ddp.executive``: plan-as-advice execution, and what a domain supplies;
+- ``ddp.runtime``: the DD engine and the closed loop; ``ddp.planning``: PDDL through
+  unified-planning;
+- ``ddp.recognizer``, ``ddp.beliefbase``, ``ddp.sim``: chronicles in ASP, facts kept
+  consistent by clingo, the pymunk world with ground truth;
+- ``ddp.logio``, ``ddp.tomlfile``, ``ddp.command``, ``ddp.errors``: shared small parts.
 
 Heavy modules load lazily, so ``import ddp`` is cheap.
 """

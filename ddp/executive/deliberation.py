@@ -11,18 +11,19 @@ rules = ["../../domains/pddl/office/beliefs.lp"]   # belief-base rules
 planner = "fast-downward"
 plan_timeout_s = 20.0                  # wall-clock limit of one planner call
 stop = true                            # stop the run when the goal is reached/unreachable
-at_door_m = [0.6, 0.9]                 # localization: enter / leave radius around a door
-corridor_margin_m = 0.3                # InCorridor when the pose re-enters the corridor (false: off)
+at_door_m = [0.6, 0.9]                 # the office domain's keys: door radii, corridor margin
+corridor_margin_m = 0.3                # (parsed by the domain, see Domain.parse_localization)
 [deliberation.timeouts]                # per operator schema, simulated seconds
 go-in-rm = 40.0
 [deliberation.on_failure]              # believed when an operator fails (time-out, ...)
 go-in-rm = ["Blocked(?d)"]
 ```
 
-Each tick, in this order: the dead-reckoning pose gives ``At(door)`` (asserted in the
-belief base *and* in the online recognizer, so that ``holds At(?d) at t4`` can bind);
-recognized occurrences (pushed by the recognition hook) become hypotheses, accepted or
-rejected by the belief base's rules; any belief change wakes the executor, which may
+Each tick, after the recognition hook (registered first) has pushed the tick's
+activations: recognized occurrences have become hypotheses, accepted or rejected by the
+belief base's rules; then the domain's localization turns the pose estimate into beliefs
+(the office: ``At(door)``, asserted in the belief base *and* in the online recognizer, so
+that ``holds At(?d) at t4`` can bind); any belief change wakes the executor, which may
 change the operator and so the engine's influence. Belief events go to ``facts.jsonl``,
 the executor's decisions to ``plan.jsonl``, each line as it happens.
 """

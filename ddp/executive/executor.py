@@ -133,7 +133,7 @@ class Failure:
 
 @dataclass
 class ExecutorConfig:
-    # per operator schema; the domain supplies defaults (see ddp.scenario.domain.Domain)
+    # per operator schema; the domain supplies defaults (see ddp.executive.domain.Domain)
     timeouts_s: Mapping[str, float] = field(default_factory=dict)
     default_timeout_s: float = DEFAULT_TIMEOUT_S
     # when an operator of a schema fails (time-out, went elsewhere), believe these atoms

@@ -1,9 +1,11 @@
 """Chronicles -> ASP: the generated part of the program clingo runs.
 
-The static rules live in ``asp/qualitative.lp`` and ``asp/chronicles.lp``. For each
-chronicle this module writes what is particular to it: which segments each point may sit
-in (``adm``), which segment boundaries a pair of consecutive points may straddle
-(``same``), the metric bounds (``within``) and the bindings of its variables (``bind``).
+The static rules live in ``asp/*.lp`` as clingo program parts (:mod:`asp_parts`): ``base``,
+one part per interval family, the bucket ``index`` and ``step(k, j)``. For each chronicle
+this module writes what is particular to it: where each point may lie (``adm``: the
+intersection of one interval per condition, tagged with the runs and edges it shares with
+its neighbours), the metric bounds (``within``) and the bindings of its variables
+(``bind``); :meth:`Program.parts` says which parts, with which arguments, complete it.
 ``docs/asp-encoding.md`` explains the encoding and why it grounds in linear size.
 
 Gestalts are first reduced to conditions on single points and on consecutive pairs:
@@ -15,49 +17,15 @@ reaches, and every point between in that edge's span.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
-from functools import cache
-from pathlib import Path
 
+from ddp.recognizer import asp_parts
+from ddp.recognizer.asp_parts import Instance, number, variable
 from ddp.recognizer.language import Chronicle, ChronicleSet
 from ddp.recognizer.qualitative import TickParams
 
-ASP_DIR = Path(__file__).with_name("asp")
-STATIC_FILES = ("qualitative.lp", "chronicles.lp")
-
-
-@cache
-def static_program() -> str:
-    """The chronicle-independent rules."""
-    return "\n".join((ASP_DIR / name).read_text() for name in STATIC_FILES)
-
-
-@cache
-def generic_step_rules() -> str:
-    """The step rules once, with the point index as a variable (``K`` to ``J = K + 1``).
-
-    Fewer rules to ground than the written-out blocks, but recursive through negation
-    and aggregates at the predicate level, so clingo's solver (not the grounder alone)
-    settles the model. Cheaper for the small windows of online recognition.
-    """
-    text = (ASP_DIR / "step.lp").read_text()
-    text = re.sub(r"\b(\w+)@K\(C, B, ", r"\1(C, B, K, ", text)
-    text = re.sub(r"\b(\w+)@J\(C, B, ", r"\1(C, B, J, ", text)
-    text = text.replace("@K", "K").replace("@J", "J")
-    rules = []
-    for chunk in re.split(r"(?<=\.)\n", text):
-        lines = [ln for ln in chunk.splitlines() if ln.strip() and not ln.lstrip().startswith("%")]
-        rule = "\n".join(lines).rstrip()
-        if ":-" in rule:
-            rules.append(rule[:-1] + ", step(C, K, J).")
-    return "step(C, K, K+1) :- last(C, N), K = 0..N-1.\n" + "\n".join(rules) + "\n"
-
-
-@cache
-def step_rules(k: int) -> str:
-    """The rules taking point ``k``'s pieces to point ``k + 1``'s (``asp/step.lp``, written out)."""
-    return (ASP_DIR / "step.lp").read_text().replace("@K", str(k)).replace("@J", str(k + 1))
+# The interval families (program parts of asp/qualitative.lp), in the order they are loaded.
+FAMILIES = ("h", "l", "rs", "rl", "rh", "fs", "fh", "fl", "fact", "all")
 
 
 @dataclass(frozen=True)
@@ -75,7 +43,9 @@ class CompiledChronicle:
     channels: dict[str, Channel]  # signal -> channel
     bounds: tuple[tuple[int, int, int], ...]  # (i, j, D ticks): p_j - p_i <= D
     variables: tuple[str, ...]  # the binding's variables, in order (b(...) arguments)
-    rules: str
+    rules: str  # its generated rules, intersections joined through the bucket index
+    direct_rules: str  # the same rules, intersections joined directly (small windows)
+    families: frozenset[str]  # the interval families its points lie in
 
     @property
     def name(self) -> str:
@@ -98,29 +68,35 @@ class Program:
     chronicles: tuple[CompiledChronicle, ...]
     channels: tuple[Channel, ...]
 
-    def generated(self) -> str:
-        return "\n".join(c.rules for c in self.chronicles)
+    def generated(self, indexed: bool = True) -> str:
+        """The chronicle-specific rules (``indexed``: joined through the bucket index)."""
+        return "\n".join(c.rules if indexed else c.direct_rules for c in self.chronicles)
+
+    def parts(self, unrolled: bool = True) -> list[Instance]:
+        """The program parts of ``asp/*.lp`` the program is made of, with their arguments.
+
+        ``unrolled``: the step part once per step, with the point indices as numbers
+        (stratified: clingo's grounder computes the model, in time linear in the log), and
+        the bucket index; for long logs. Otherwise the step part once with variables and no
+        index: fewer rules to ground, for the small windows of online recognition.
+        """
+        used = {f for c in self.chronicles for f in c.families}
+        out: list[Instance] = [("base", ()), *((f, ()) for f in FAMILIES if f in used)]
+        if unrolled:
+            out.append(("index", ()))
+            out += [("step", (number(k), number(k + 1))) for k in range(self.steps)]
+        else:
+            out.append(("step", (variable("K"), variable("J"))))
+        return out
+
+    @property
+    def steps(self) -> int:
+        """The number of steps of its longest chronicle."""
+        return max((len(c.points) for c in self.chronicles), default=1) - 1
 
     def text(self, unrolled: bool = True) -> str:
-        """Static rules plus the generated ones: run it with the facts of ``ddp qa --asp``.
-
-        ``unrolled``: the step rules written out per point (stratified, linear grounding);
-        otherwise once with the point as a variable (fewer rules, for small windows).
-        """
-        if not unrolled:
-            static = static_program().replace(
-                "piece0(C, B, S, E, Y) :-", "piece(C, B, 0, S, E, Y) :-"
-            )
-            static = static.replace("#defined form0/6.", "#defined form/7.")
-            # small windows: plain joins of the intervals, no bucket index
-            static = re.sub(r"^(ivb|indexed)\(.*$", "", static, flags=re.MULTILINE)
-            generated = _drop_literals(self.generated(), ", ivb(")
-            generated = re.sub(r"^indexed(_fact)?\(.*$", "", generated, flags=re.MULTILINE)
-            return "\n".join([static, generic_step_rules(), generated])
-        steps = max((len(c.points) for c in self.chronicles), default=1) - 1
-        return "\n".join(
-            [static_program(), *(step_rules(k) for k in range(steps)), self.generated()]
-        )
+        """The program as text, all in ``base``: run it with the facts of ``ddp qa --asp``."""
+        return asp_parts.text(self.parts(unrolled)) + "\n" + self.generated(indexed=unrolled)
 
     def channel_names(self) -> dict[tuple[str, TickParams], str]:
         return {(ch.signal, ch.params): ch.name for ch in self.channels}
@@ -130,22 +106,6 @@ class Program:
             if c.name == name:
                 return c
         raise KeyError(name)
-
-
-def _drop_literals(text: str, opening: str) -> str:
-    """``text`` without the literals that start with ``opening`` (balanced parentheses)."""
-    out, i = [], 0
-    while (j := text.find(opening, i)) >= 0:
-        out.append(text[i:j])
-        depth, k = 0, j + len(opening) - 1
-        while True:
-            depth += {"(": 1, ")": -1}.get(text[k], 0)
-            k += 1
-            if depth == 0:
-                break
-        i = k
-    out.append(text[i:])
-    return "".join(out)
 
 
 def q(text: str) -> str:
@@ -248,45 +208,68 @@ def _compile_one(
     else:
         lines.append(f"bind({name}, u).")
     lines.append("% where each point may lie: the intersection of one interval per condition")
+    indexed_lines, direct_lines = list(lines), list(lines)
     indexed: dict[str, None] = {}
+    families: set[str] = set()
     for k, p in enumerate(c.points):
         conds = sorted(unary[k], key=lambda sk: _FAMILY_ORDER[sk[1]])
         fams = [f"{kind}({q(used[s].name)})" for s, kind in conds]
+        families.update(kind for _, kind in conds)
         ids: dict[tuple[str, str], str] = {}
         for n, (s, kind) in enumerate(conds):
             ids.setdefault((s, KEY_OF[kind]), f"R{n}")
         for h in c.holds:
             if order[h.point] == k:
                 fams.append(f"fact({q(h.predicate)}, {_args(h.args)})")
+                families.add("fact")
         if not fams:
             fams = ["all"]
+            families.add("all")
         xin = [ids[key] for key in pair[k - 1]] if k > 0 else []
         xout = [ids[key] for key in pair[k]] if k < len(c.points) - 1 else []
-        body = [f"bind({name}, {bterm})"]
-        for n, fam in enumerate(fams):
-            # the first interval binds the bucket; the others are looked up in it
-            if n > 0:
-                body.append(f"ivb({fam}, R{n}, Bk)")
-            body.append(f"ivl({fam}, R{n}, S{n}, E{n})")
-            if n == 0 and len(fams) > 1:
-                body.append(f"ivb({fam}, R{n}, Bk)")
-            if len(fams) > 1:
-                indexed[fam] = None
-        lo, hi = "S0", "E0"
-        for n in range(1, len(fams)):
-            body.append(f"S{n}x = ({lo}+S{n}+|{lo}-S{n}|)/2, E{n}x = ({hi}+E{n}-|{hi}-E{n}|)/2")
-            lo, hi = f"S{n}x", f"E{n}x"
+        for rules, index in ((indexed_lines, True), (direct_lines, False)):
+            rules.append(f"% {p}: " + (", ".join(fams)))
+            lo, hi, body = _intersection(fams, index)
+            head = (
+                f"adm({name}, {bterm}, {k}, {lo}, {hi}, x({', '.join(xin)}), x({', '.join(xout)}))"
+            )
+            rules.append(f"{head} :-\n    " + ", ".join([f"bind({name}, {bterm})", *body]) + ".")
         if len(fams) > 1:
-            body.append(f"{lo} <= {hi}")
-        head = f"adm({name}, {bterm}, {k}, {lo}, {hi}, x({', '.join(xin)}), x({', '.join(xout)}))"
-        lines.append(f"% {p}: " + (", ".join(fams)))
-        lines.append(f"{head} :-\n    " + ", ".join(body) + ".")
+            indexed.update(dict.fromkeys(fams))
     for fam in indexed:
         if fam.startswith("fact("):
-            lines.append(f"indexed_fact({fam[5:].split(',')[0]}).")
+            indexed_lines.append(f"indexed_fact({fam[5:].split(',')[0]}).")
         else:
-            lines.append(f"indexed({fam}).")
-    return CompiledChronicle(c, used, bounds, variables, "\n".join(lines) + "\n")
+            indexed_lines.append(f"indexed({fam}).")
+    return CompiledChronicle(
+        c,
+        used,
+        bounds,
+        variables,
+        "\n".join(indexed_lines) + "\n",
+        "\n".join(direct_lines) + "\n",
+        frozenset(families),
+    )
+
+
+def _intersection(fams: list[str], indexed: bool) -> tuple[str, str, list[str]]:
+    """The body literals taking one interval of each family and their intersection's first
+    and last tick; ``indexed``: the first interval binds a bucket and the others are looked
+    up in it (``ivb``, part ``index`` of ``asp/qualitative.lp``)."""
+    body = []
+    for n, fam in enumerate(fams):
+        if indexed and n > 0:
+            body.append(f"ivb({fam}, R{n}, Bk)")
+        body.append(f"ivl({fam}, R{n}, S{n}, E{n})")
+        if indexed and n == 0 and len(fams) > 1:
+            body.append(f"ivb({fam}, R{n}, Bk)")
+    lo, hi = "S0", "E0"
+    for n in range(1, len(fams)):
+        body.append(f"S{n}x = ({lo}+S{n}+|{lo}-S{n}|)/2, E{n}x = ({hi}+E{n}-|{hi}-E{n}|)/2")
+        lo, hi = f"S{n}x", f"E{n}x"
+    if len(fams) > 1:
+        body.append(f"{lo} <= {hi}")
+    return lo, hi, body
 
 
 def _var(v: str) -> str:

@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import atexit
-import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ddp.errors import InputError
 from ddp.logio import ActivationLog, as_log
+from ddp.recognizer import asp_parts
 from ddp.recognizer.compiler import Channel, Program, compile_chronicles, q
 from ddp.recognizer.language import ChronicleSet
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, Qualitative, qualitative
+from ddp.recognizer.symbols import OccurrenceAtom, SymbolError, WitnessAtom, shown_atom
 
 if TYPE_CHECKING:
     import polars as pl
@@ -135,35 +136,32 @@ def merge_facts(facts: Iterable[FactInterval], n_ticks: int) -> list[FactInterva
 def solve(program: Program, facts_text: str, unrolled: bool = True) -> list[Match]:
     """Ground the program with the facts once and read its single model.
 
-    ``unrolled=False`` uses the compact step rules (see :meth:`Program.text`).
+    ``unrolled=False`` uses the compact form of the program (see :meth:`Program.parts`).
     """
     import clingo
     from clingo import ast
 
     ctl = clingo.Control(["--warn=none"])
     with ast.ProgramBuilder(ctl) as builder:
-        for statement in _parsed(program, unrolled):
+        for statement in _statements(program, unrolled):
             builder.add(statement)
     ctl.add("base", [], facts_text)
     ctl.ground([("base", [])])
-    found: dict[tuple, Match] = {}
-    witness: list[clingo.Symbol] = []
+    occurrences: list[OccurrenceAtom] = []
+    witnesses: list[WitnessAtom] = []
 
     def on_model(model: clingo.Model) -> None:
         for sym in model.symbols(shown=True):
-            if sym.name == "occurrence":
-                c, b, t = sym.arguments
-                key = (c.string, _binding(b), t.number)
-                found[key] = Match(c.string, key[1], t.number, {})
-            else:
-                witness.append(sym)
+            atom = shown_atom(sym)
+            (occurrences if isinstance(atom, OccurrenceAtom) else witnesses).append(atom)
 
     ctl.solve(on_model=on_model)
-    for sym in witness:
-        c, b, t, j, v = sym.arguments
-        m = found.get((c.string, _binding(b), t.number))
-        if m is not None:
-            m.points[j.number] = v.number
+    found = {o.key: Match(o.chronicle, o.binding, o.tick, {}) for o in occurrences}
+    for w in witnesses:
+        m = found.get(w.key)
+        if m is None:
+            raise SymbolError(f"{w} is the witness of no occurrence in the model")
+        m.points[w.point] = w.point_tick
     return sorted(found.values(), key=lambda m: (m.tick, m.chronicle, m.binding))
 
 
@@ -173,39 +171,27 @@ _PARSED: dict[tuple[int, bool], tuple[Program, list]] = {}
 atexit.register(_PARSED.clear)
 
 
-def _parsed(program: Program, unrolled: bool) -> list:
-    """The program's statements, parsed once per program (online calls reuse them).
-
-    Comments are left out, and so are, in the compact form, the rules of interval
-    families no chronicle of the program uses: clingo's cost on a small window is per
-    statement.
-    """
+def _statements(program: Program, unrolled: bool) -> list:
+    """The program's statements: its parts' (:meth:`Program.parts`) and the generated
+    rules, parsed once per program (online calls reuse them), comments left out."""
     from clingo import ast
 
     key = (id(program), unrolled)
     hit = _PARSED.get(key)
     if hit is None or hit[0] is not program:
         statements: list = []
-        generated = program.generated()
+        for name, arguments in program.parts(unrolled):
+            statements += asp_parts.statements(name, arguments)
 
         def keep(statement) -> None:
-            if statement.ast_type == ast.ASTType.Comment:
-                return
-            if not unrolled and statement.ast_type == ast.ASTType.Rule:
-                family = re.match(r"ivl\((\w+)\W", str(statement.head))
-                if family and not re.search(rf"ivl\({family[1]}\W", generated):
-                    return
-            statements.append(statement)
+            if statement.ast_type != ast.ASTType.Comment:
+                statements.append(statement)
 
-        ast.parse_string(program.text(unrolled), keep)
+        ast.parse_string(program.generated(indexed=unrolled), keep)
         if len(_PARSED) > 64:
             _PARSED.clear()
         _PARSED[key] = hit = (program, statements)
     return hit[1]
-
-
-def _binding(sym) -> tuple[str, ...]:
-    return tuple(a.string if a.type.name == "String" else str(a) for a in sym.arguments)
 
 
 def to_occurrences(
@@ -216,8 +202,14 @@ def to_occurrences(
     for m in matches:
         cc = program.by_name(m.chronicle)
         c = cc.chronicle
+        if sorted(m.points) != list(range(len(c.points))) or len(m.binding) != len(cc.variables):
+            raise SymbolError(
+                f"occurrence of {c.name} at {m.tick}: witness points {sorted(m.points)} and "
+                f"binding {m.binding}, expected points 0..{len(c.points) - 1} and "
+                f"{len(cc.variables)} values"
+            )
         points = {p: m.points[i] for i, p in enumerate(c.points)}
-        env = dict(zip(cc.variables, m.binding, strict=False))
+        env = dict(zip(cc.variables, m.binding, strict=True))
         args = tuple(env.get(a, a) for a in c.fact_args)
         fact_tick = points[c.dated_at]
         out.append(

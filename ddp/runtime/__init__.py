@@ -1,9 +1,9 @@
-"""The behavior system and the closed loop.
+"""The behavior system and the closed loop, knowing no domain.
 
-Behaviors (``behavior``) with their activation dynamics (``activation``), sensor filters
-(``filters``, ``office_percepts``), the DD engine (``engine``) and mixer (``mixer``); the
-closed loop (``loop``) with recording (``recorder``) and online recognition
-(``recognition_hook``); influence matrices (``influence``) and team variables (``team``);
-plan-as-advice execution and deliberation (``executor``, ``deliberation``, ``operators``,
-``faults``). Example 1's behaviors are in ``office_behaviors``.
+The DD engine: behaviors (``behavior``) with their activation dynamics (``activation``),
+sensor filters (``filters``), the engine (``engine``) and the mixer (``mixer``), influence
+matrices (``influence``) and team variables (``team``); none of these imports the
+simulator. The closed loop (``loop``) with recording (``recorder``), events
+(``events``) and online recognition (``recognition_hook``). The office's behaviors and
+percepts are in ``ddp.domains.office``; plan-as-advice execution in ``ddp.executive``.
 """

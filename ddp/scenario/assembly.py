@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import tempfile
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -253,5 +254,7 @@ def load_scenario_checked(path: str | Path) -> Scenario:
     scenario = load_scenario(path)
     behaviors_of(scenario)
     if scenario.section(DELIBERATION) is not None:
-        deliberation_config(scenario)
+        with tempfile.TemporaryDirectory() as tmp:  # a problem made from the floor plan
+            _generate_problem(scenario, load_arena(scenario.arena_file), scenario.start, Path(tmp))
+            deliberation_config(scenario)
     return scenario

@@ -103,9 +103,9 @@ def floor_toml(spec: FloorSpec) -> str:
         wall((x, y), (x, length))
     wall((0.0, 0.0), (w, 0.0))  # corridor ends
     wall((0.0, length), (w, length))
-    for side, count, offset, x_wall, x_back in (
-        ("left", n_left, 0.0, 0.0, -depth),
-        ("right", n_right, shift, w, w + depth),
+    for count, offset, x_wall, x_back in (
+        (n_left, 0.0, 0.0, -depth),
+        (n_right, shift, w, w + depth),
     ):
         if not count:
             continue
@@ -114,12 +114,11 @@ def floor_toml(spec: FloorSpec) -> str:
         for i in range(count + 1):  # partitions between rooms, and the end walls
             y = y_start + i * rl
             wall((x_back, y), (x_wall, y))
-        # the corridor wall beside the rooms continues to the floor's ends (done above)
     for o in openings:
         x = 0.0 if o.side == "left" else w
         out += ["[[doors]]", f'name = "{o.door}"', f'room = "{o.room}"']
         out += [f"jambs = [{_pt(x, o.y0)}, {_pt(x, o.y1)}]", ""]
-    for side, count, offset in (("left", n_left, 0.0), ("right", n_right, shift)):
+    for side, offset in (("left", 0.0), ("right", shift)):
         rooms = [o for o in openings if o.side == side]
         for i, o in enumerate(rooms):
             y0 = END_M + offset + i * rl

@@ -5,8 +5,8 @@ The pose is the dead-reckoning estimate (never ground truth). The robot is at a 
 it comes within ``enter_radius_m`` of the door's centre and stops being there beyond
 ``exit_radius_m`` (hysteresis, so that noise at the border does not make the fact
 flicker). When the estimate comes back well inside the corridor, ``InCorridor`` is
-asserted (see :mod:`ddp.domains.office.corridor`). Doors are plain data, so this module
-needs nothing from the simulator; :class:`OfficeLocalization` is the office domain's
+asserted (see :mod:`ddp.domains.office.corridor`). Doors are plain data from the floor
+plan, never the simulator's state; :class:`OfficeLocalization` is the office domain's
 :class:`ddp.executive.localization.Localization`.
 """
 

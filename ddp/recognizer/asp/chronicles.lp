@@ -11,17 +11,20 @@
 % The set of feasible assignments is closed under pointwise max, so for each tick z of
 % point K there is a latest feasible prefix M(z) = (p_0..p_K) with p_K = z. The sweep keeps
 % *pieces*: intervals [A, Z] of point K's feasible ticks on which every earlier point P has
-% the form  M(z)_P = min(z - D, V)   (formK(C, B, A, P, D, V)): tracking when D is small,
-% constant when D = neg. One block of step rules per point (written out for K = 0, 1, ...)
-% keeps the program stratified, so clingo computes its single model while grounding.
+% the form  M(z)_P = min(z - D, V)   (form(C, B, K, A, P, D, V)): tracking when D is small,
+% constant when D = neg. The step rules from point K to point K + 1 are the program part
+% step(k, j) of step.lp.
 
-#defined within/4. #defined form0/6.
+#defined within/4. #defined form/7. #defined rpiece/4. #defined rform/6.
 
 #const inf = 1000000000.
 #const neg = -1000000000.
 
+% The steps of each chronicle: from point K to point K + 1, up to its recognition point.
+step(C, K, K+1) :- last(C, N), K = 0..N-1.
+
 % Point 0: its admissible intervals are its pieces.
-piece0(C, B, S, E, Y) :- adm(C, B, 0, S, E, _, Y).
+piece(C, B, 0, S, E, Y) :- adm(C, B, 0, S, E, _, Y).
 
 % --- occurrences: maximal runs of recognition ticks, dated by their first tick ----------
 % (rpiece / rform: the pieces and forms of each chronicle's recognition point.)

@@ -1,38 +1,52 @@
-% --- step @K -> @J: from the pieces of point @K to the pieces of point @J ---------------
-% Within a class Y (the runs and edges points @K and @J share), piece [A, Z] of point @K
-% gives the latest p_@K < z for z in [A+1, A'], A' the start of the class's next piece.
-% (Not for a recognition point: its pieces all share one class.)
-top@K(C, B, Y, M) :- piece@K(C, B, _, _, Y), last(C, N), @K < N,
-    M = #max { A : piece@K(C, B, A, _, Y) }.
-next@K(C, B, A, A2) :- piece@K(C, B, A, _, Y), top@K(C, B, Y, M), A < M,
-    A2 = #min { A3 : piece@K(C, B, A3, _, Y), A3 > A }.
-range@K(C, B, A, A2, Y) :- next@K(C, B, A, A2), piece@K(C, B, A, _, Y).
-range@K(C, B, A, inf, Y) :- top@K(C, B, Y, A).
+#program step(k, j).
+% --- step k -> j: from the pieces of point k to the pieces of point j = k + 1 ------------
+% One program part, its parameters the two point indices. The compiler instantiates it
+% either once per step with numbers (k = 0, j = 1; k = 1, j = 2; ...: the program stays
+% stratified and clingo computes its single model while grounding; for long logs) or once
+% with the variables K, J (one set of rules for every step, which clingo's solver settles;
+% fewer rules to ground, for the small windows of online recognition). Every rule has the
+% literal step(C, k, j) (chronicles.lp): the steps of the chronicle, a check when k and j
+% are numbers, their domain when they are variables.
 
-% That range met with the admissible intervals of point @J in the class: a tracking part
-% (p_@K = z - 1, for z <= Z+1) and a constant part (p_@K = Z, the piece's last tick).
-meet@J(C, B, A, Lo, Hi, Y2) :- range@K(C, B, A, H, Y), adm(C, B, @J, S, E, Y, Y2),
-    Lo = (A+1+S+|A+1-S|)/2, Hi = (H+E-|H-E|)/2, Lo <= Hi.
-track@J(C, B, Lo, (Hi+Z+1-|Hi-Z-1|)/2, Y, A) :- meet@J(C, B, A, Lo, Hi, Y), piece@K(C, B, A, Z, _),
-    Lo <= Z+1.
-hold@J(C, B, (Lo+Z+2+|Lo-Z-2|)/2, Hi, Y, A) :- meet@J(C, B, A, Lo, Hi, Y), piece@K(C, B, A, Z, _),
-    Z+2 <= Hi.
-cand@J(C, B, L, H, Y) :- track@J(C, B, L, H, Y, _).
-cand@J(C, B, L, H, Y) :- hold@J(C, B, L, H, Y, _).
-cform@J(C, B, L, P, D+1, V) :- track@J(C, B, L, _, _, A), form@K(C, B, A, P, D, V).
-cform@J(C, B, L, @K, 1, inf) :- track@J(C, B, L, _, _, _).
-cform@J(C, B, L, P, neg, (Z-D+V-|Z-D-V|)/2) :- hold@J(C, B, L, _, _, A), piece@K(C, B, A, Z, _),
-    form@K(C, B, A, P, D, V).
-cform@J(C, B, L, @K, neg, Z) :- hold@J(C, B, L, _, _, A), piece@K(C, B, A, Z, _).
+% Within a class Y (the runs and edges points k and j share), piece [A, Z] of point k
+% gives the latest p_k < z for z in [A+1, A'], A' the start of the class's next piece.
+% (Not for a recognition point: it has no step after it.)
+top(C, B, k, Y, M) :- piece(C, B, k, _, _, Y),
+    M = #max { A : piece(C, B, k, A, _, Y) }, step(C, k, j).
+next(C, B, k, A, A2) :- piece(C, B, k, A, _, Y), top(C, B, k, Y, M), A < M,
+    A2 = #min { A3 : piece(C, B, k, A3, _, Y), A3 > A }, step(C, k, j).
+range(C, B, k, A, A2, Y) :- next(C, B, k, A, A2), piece(C, B, k, A, _, Y), step(C, k, j).
+range(C, B, k, A, inf, Y) :- top(C, B, k, Y, A), step(C, k, j).
 
-% Metric bounds on point @J:  p_@J - p_P <= D  <=>  D_P <= D and z <= V_P + D.
-broken@J(C, B, L) :- cand@J(C, B, L, _, _), within(C, P, @J, D), cform@J(C, B, L, P, DP, _), DP > D.
-cut@J(C, B, L, U) :- cand@J(C, B, L, _, _),
-    U = #min { inf, -1; V + D, P : within(C, P, @J, D), cform@J(C, B, L, P, _, V) }.
-piece@J(C, B, L, (H+U-|H-U|)/2, Y) :- cand@J(C, B, L, H, Y), cut@J(C, B, L, U), L <= U,
-    not broken@J(C, B, L).
-form@J(C, B, L, P, D, V) :- piece@J(C, B, L, _, _), cform@J(C, B, L, P, D, V).
+% That range met with the admissible intervals of point j in the class: a tracking part
+% (p_k = z - 1, for z <= Z+1) and a constant part (p_k = Z, the piece's last tick).
+meet(C, B, j, A, Lo, Hi, Y2) :- range(C, B, k, A, H, Y), adm(C, B, j, S, E, Y, Y2),
+    Lo = (A+1+S+|A+1-S|)/2, Hi = (H+E-|H-E|)/2, Lo <= Hi, step(C, k, j).
+track(C, B, j, Lo, (Hi+Z+1-|Hi-Z-1|)/2, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
+    piece(C, B, k, A, Z, _), Lo <= Z+1, step(C, k, j).
+hold(C, B, j, (Lo+Z+2+|Lo-Z-2|)/2, Hi, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
+    piece(C, B, k, A, Z, _), Z+2 <= Hi, step(C, k, j).
+cand(C, B, j, L, H, Y) :- track(C, B, j, L, H, Y, _), step(C, k, j).
+cand(C, B, j, L, H, Y) :- hold(C, B, j, L, H, Y, _), step(C, k, j).
+cform(C, B, j, L, P, D+1, V) :- track(C, B, j, L, _, _, A), form(C, B, k, A, P, D, V),
+    step(C, k, j).
+cform(C, B, j, L, k, 1, inf) :- track(C, B, j, L, _, _, _), step(C, k, j).
+cform(C, B, j, L, P, neg, (Z-D+V-|Z-D-V|)/2) :- hold(C, B, j, L, _, _, A),
+    piece(C, B, k, A, Z, _), form(C, B, k, A, P, D, V), step(C, k, j).
+cform(C, B, j, L, k, neg, Z) :- hold(C, B, j, L, _, _, A), piece(C, B, k, A, Z, _),
+    step(C, k, j).
 
-% Point @J as a recognition point.
-rpiece(C, B, A, Z) :- piece@J(C, B, A, Z, _), last(C, @J).
-rform(C, B, A, P, D, V) :- form@J(C, B, A, P, D, V), last(C, @J).
+% Metric bounds on point j:  p_j - p_P <= D  <=>  D_P <= D and z <= V_P + D.
+broken(C, B, j, L) :- cand(C, B, j, L, _, _), within(C, P, j, D),
+    cform(C, B, j, L, P, DP, _), DP > D, step(C, k, j).
+cut(C, B, j, L, U) :- cand(C, B, j, L, _, _),
+    U = #min { inf, -1; V + D, P : within(C, P, j, D), cform(C, B, j, L, P, _, V) },
+    step(C, k, j).
+piece(C, B, j, L, (H+U-|H-U|)/2, Y) :- cand(C, B, j, L, H, Y), cut(C, B, j, L, U), L <= U,
+    not broken(C, B, j, L), step(C, k, j).
+form(C, B, j, L, P, D, V) :- piece(C, B, j, L, _, _), cform(C, B, j, L, P, D, V),
+    step(C, k, j).
+
+% Point j as a recognition point.
+rpiece(C, B, A, Z) :- piece(C, B, j, A, Z, _), last(C, j), step(C, k, j).
+rform(C, B, A, P, D, V) :- form(C, B, j, A, P, D, V), last(C, j), step(C, k, j).
