@@ -27,7 +27,9 @@ def edit(folder: Path, old: str, new: str) -> int:
     text = path.read_text()
     assert old in text
     path.write_text(text.replace(old, new))
-    return next(i for i, line in enumerate(new.join(text.split(old)).splitlines(), 1) if new in line)
+    return next(
+        i for i, line in enumerate(new.join(text.split(old)).splitlines(), 1) if new in line
+    )
 
 
 def test_the_office_is_the_default_domain(folder):
