@@ -369,7 +369,9 @@ class Deliberation:
         return {"rules": [os.path.relpath(p.resolve(), base) for p in self.config.rules]}
 
     def _localize(self, time_s: float, state: Any) -> None:
-        for change in self.localization.update(state.odometry_pose):
+        changes = self.localization.update(state.odometry_pose, state.readings)
+        state.pose_estimate = self.localization.pose_estimate
+        for change in changes:
             if change.kind == ChangeKind.ASSERT:
                 self.assert_external(change.atom, time_s, change.source)
             else:

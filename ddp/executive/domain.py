@@ -24,7 +24,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from ddp.executive.localization import Localization
+from ddp.executive.localization import Localization, Setting
 from ddp.runtime.behavior import Behavior
 from ddp.tomlfile import Table
 
@@ -52,8 +52,8 @@ class Domain:
     name: str
     behaviors: Callable[..., list[Behavior]]
     perception: Callable[..., Any] | None = None
-    # (arena, options from parse_localization) -> the belief source from the pose estimate
-    localization: Callable[[Any, Any], Localization] | None = None
+    # (Setting, options from parse_localization) -> the belief source from the pose estimate
+    localization: Callable[[Setting, Any], Localization] | None = None
     # the domain's own keys of [deliberation], read by parse_localization
     localization_keys: frozenset[str] = frozenset()
     parse_localization: Callable[[Table], Any] = _no_options

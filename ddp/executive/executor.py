@@ -314,6 +314,9 @@ class Executor:
             del self.failed[f.atom]
             held = ", ".join(map(str, sorted(f.disproved_by)))
             self._retract_failure(f, time_s, f"disproved: {held} holds")
+        if gone and self.deferred:  # what was set aside may be reachable again
+            self.deferred.clear()
+            self._pending.append("a failure belief was disproved")
         return bool(gone)
 
     def _retract_failure(self, f: Failure, time_s: float, reason: str) -> None:
@@ -336,9 +339,11 @@ class Executor:
         """Retract the failure beliefs that have tries left and plan for every goal again;
         without any, the deferred goals are unreachable."""
         retry = self._retryable()
-        if not retry:
+        if not retry and self.failed:
             goals = ", ".join(map(str, self.deferred)) or ", ".join(map(str, self.goals))
-            return self._unreachable(time_s, f"{goals} unreachable: {self._final_failures()}")
+            return self._unreachable(
+                time_s, f"{goals} unreachable: {self._final_failures() or why}"
+            )
         for f in retry:
             del self.failed[f.atom]
             self._retract_failure(
@@ -346,7 +351,7 @@ class Executor:
             )
         names = ", ".join(str(f.atom) for f in retry)
         self.deferred.clear()
-        self._pending.append(f"{why}: retrying without {names}")
+        self._pending.append(f"{why}: retrying without {names}" if retry else why)
         return True
 
     def _defer(self, time_s: float, reason: str, believed: set[Atom]) -> bool:

@@ -39,14 +39,31 @@ class BeliefChange:
     reason: str = ""
 
 
+@dataclass(frozen=True)
+class Setting:
+    """What a localization may know before the run: the floor plan it is given (the
+    scenario's arena file, not the simulated world: a fault such as a closed door is not
+    on it), the robot's sensor layout, where it starts, and the run's seed."""
+
+    floor_plan: Any
+    spec: Any
+    start_pose: tuple[float, float, float]
+    seed: int
+
+
 class Localization(Protocol):
-    """A domain's belief source from the pose estimate (see the module docstring)."""
+    """A domain's belief source from the pose estimate (see the module docstring).
+
+    ``update`` gets the odometry pose and the tick's sensor readings; ``pose_estimate``
+    is its current estimate of the pose (world frame), recorded with the ground truth.
+    """
 
     mirrored: frozenset[str]
+    pose_estimate: tuple[float, float, float] | None
 
     def static_facts(self) -> list[Atom]: ...
 
-    def update(self, pose_world: Sequence[float]) -> list[BeliefChange]: ...
+    def update(self, odometry_pose: Sequence[float], readings: Any) -> list[BeliefChange]: ...
 
 
 class LocalizationHook:
@@ -80,7 +97,8 @@ class LocalizationHook:
     def on_tick(self, tick: int, time_s: float, state: Any) -> None:
         if tick % self.every:
             return
-        self.apply(self.localization.update(state.odometry_pose), time_s, state)
+        self.apply(self.localization.update(state.odometry_pose, state.readings), time_s, state)
+        state.pose_estimate = self.localization.pose_estimate
 
     def apply(self, changes: Sequence[BeliefChange], time_s: float, state: Any) -> list[Event]:
         """Turn localization changes into belief changes."""

@@ -1,8 +1,8 @@
 """The closed loop: world, DD engine, recorder and hooks at 40 Hz.
 
 Each tick, in order: sense → engine step (percepts, activations, mixer) → physics step →
-ground truth → record → hooks (``hook.on_tick(tick, time_s, state)``, in registration
-order). Hooks are the online recognizer, localization, the executor; they may set the
+ground truth → hooks (``hook.on_tick(tick, time_s, state)``, in registration order) →
+record (the activations, the truth and the pose estimate a hook may have set). Hooks are the online recognizer, localization, the executor; they may set the
 engine's influence (``state.engine.set_influence``), emit events to ``facts.jsonl``
 (``state.emit``) and ask the loop to stop (``state.request_stop(reason)``).
 """
@@ -54,6 +54,8 @@ class LoopState:
     readings: Readings | None = None
     stop_reason: str | None = None
     on_event: Callable[[dict], None] | None = None
+    # the robot's own pose estimate, if a hook keeps one (recorded beside the truth)
+    pose_estimate: tuple[float, float, float] | None = None
 
     @property
     def activations(self) -> np.ndarray:
@@ -185,10 +187,11 @@ class ClosedLoop:
                     truth = world.truth()
                     time_s = tick * world.dt_s
                     st.tick, st.time_s, st.truth, st.readings = tick, time_s, truth, readings
-                    if rec is not None:
-                        rec.record(time_s, engine.activations, truth, world.odometry())
                     for on_tick in hooks:
                         on_tick(tick, time_s, st)
+                    if rec is not None:
+                        odom = world.odometry()
+                        rec.record(time_s, engine.activations, truth, odom, st.pose_estimate)
                 else:
                     t0 = clock()
                     readings = world.sense()
@@ -200,17 +203,18 @@ class ClosedLoop:
                     t3 = clock()
                     time_s = tick * world.dt_s
                     st.tick, st.time_s, st.truth, st.readings = tick, time_s, truth, readings
-                    if rec is not None:
-                        rec.record(time_s, engine.activations, truth, world.odometry())
-                    t4 = clock()
                     for on_tick in hooks:
                         on_tick(tick, time_s, st)
+                    t4 = clock()
+                    if rec is not None:
+                        odom = world.odometry()
+                        rec.record(time_s, engine.activations, truth, odom, st.pose_estimate)
                     t5 = clock()
                     timings["laser"] += t1 - t0
                     timings["engine"] += t2 - t1
                     timings["physics"] += t3 - t2
-                    timings["recording"] += t4 - t3
-                    timings["hooks"] += t5 - t4
+                    timings["hooks"] += t4 - t3
+                    timings["recording"] += t5 - t4
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if st.stop_reason is not None:

@@ -21,7 +21,19 @@ from ddp.sim.world import Pose, Truth
 
 __all__ = ["Recorder", "read_stream"]
 
-TRUTH_COLUMNS = ("x", "y", "theta", "region", "contact", "odom_x", "odom_y", "odom_theta")
+TRUTH_COLUMNS = (
+    "x",
+    "y",
+    "theta",
+    "region",
+    "contact",
+    "odom_x",
+    "odom_y",
+    "odom_theta",
+    "est_x",
+    "est_y",
+    "est_theta",
+)
 
 
 class _Stream:
@@ -58,7 +70,7 @@ class Recorder:
         n = flush_every
         self._t = np.empty(n)
         self._act = np.empty((n, len(self.signals)))
-        self._truth = np.empty((n, 6))  # x, y, theta, odom x, y, theta
+        self._truth = np.empty((n, 9))  # x, y, theta, odometry x, y, theta, estimate x, y, theta
         self._region = np.empty(n, dtype=np.int32)
         self._contact = np.empty(n, dtype=bool)
         self._k = 0
@@ -75,6 +87,9 @@ class Recorder:
                 ("odom_x", pa.float64()),
                 ("odom_y", pa.float64()),
                 ("odom_theta", pa.float64()),
+                ("est_x", pa.float64()),
+                ("est_y", pa.float64()),
+                ("est_theta", pa.float64()),
             ]
         )
         self.act_path = self.run_dir / "activations.arrows"
@@ -85,11 +100,30 @@ class Recorder:
         self._truth_schema = truth_schema
         self.closed = False
 
-    def record(self, time_s: float, activations: np.ndarray, truth: Truth, odom: Pose) -> None:
+    def record(
+        self,
+        time_s: float,
+        activations: np.ndarray,
+        truth: Truth,
+        odom: Pose,
+        estimate: Sequence[float] | None = None,
+    ) -> None:
+        """One tick; ``estimate`` is the robot's pose estimate (the odometry if None)."""
         k = self._k
         self._t[k] = time_s
         self._act[k] = activations
-        self._truth[k] = (truth.x, truth.y, truth.theta, odom[0], odom[1], odom[2])
+        est = odom if estimate is None else estimate
+        self._truth[k] = (
+            truth.x,
+            truth.y,
+            truth.theta,
+            odom[0],
+            odom[1],
+            odom[2],
+            est[0],
+            est[1],
+            est[2],
+        )
         code = self._region_code.get(truth.region)
         if code is None:
             code = self._region_code[truth.region] = len(self.regions)
@@ -118,6 +152,9 @@ class Recorder:
             pa.array(tr[:, 3].copy()),
             pa.array(tr[:, 4].copy()),
             pa.array(tr[:, 5].copy()),
+            pa.array(tr[:, 6].copy()),
+            pa.array(tr[:, 7].copy()),
+            pa.array(tr[:, 8].copy()),
         ]
         self._truth_stream.write(pa.RecordBatch.from_arrays(tcols, schema=self._truth_schema))
         self.rows += k

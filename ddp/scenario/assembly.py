@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ddp.executive.deliberation import Deliberation, DeliberationConfig
+from ddp.executive.localization import Setting
 from ddp.runtime.behavior import BehaviorDefinitionError
 from ddp.runtime.engine import Engine
 from ddp.runtime.events import EventLog
@@ -131,7 +132,7 @@ def build(
         for name, section in domain.sections.items()
         if scenario.section(name) is not None and name not in skip
     }
-    arena = load_arena(scenario.arena_file)
+    arena = floor_plan = load_arena(scenario.arena_file)  # the plan the robot is given
     start = start or scenario.start
     if DELIBERATION not in skip:
         _generate_problem(scenario, arena, start, run_dir)
@@ -178,7 +179,9 @@ def build(
             )
             loop.add_hook(parts.recognition)
         if scenario.section(DELIBERATION) is not None and DELIBERATION not in skip:
-            parts.deliberation = _deliberation(scenario, loop, parts.recognition)
+            p = floor_plan.start(start)
+            setting = Setting(floor_plan, world.spec, (p.x, p.y, p.heading_rad), seed)
+            parts.deliberation = _deliberation(scenario, loop, parts.recognition, setting)
             loop.add_hook(parts.deliberation)
         for section in sections.values():
             if section.hooks is not None:
@@ -220,7 +223,7 @@ def deliberation_config(scenario: Scenario) -> DeliberationConfig:
 
 
 def _deliberation(
-    scenario: Scenario, loop: ClosedLoop, recognition: RecognitionHook | None
+    scenario: Scenario, loop: ClosedLoop, recognition: RecognitionHook | None, setting: Setting
 ) -> Deliberation:
     config = deliberation_config(scenario)
     make_localization = scenario.domain.localization
@@ -232,7 +235,7 @@ def _deliberation(
     plan_log = EventLog(Path(run_dir) / "plan.jsonl" if run_dir is not None else None)
     return Deliberation(
         config,
-        make_localization(loop.world.arena, config.localization),
+        make_localization(setting, config.localization),
         loop.engine.behavior_names,
         recognition,
         plan_log,

@@ -21,4 +21,5 @@ def test_run_matches_golden(name, seed, tmp_path):
     assert got["facts"] == expected["facts"]
     assert got["ticks"] == expected["ticks"]
     assert got["last_activations"] == expected["last_activations"]
-    assert got["last_truth"] == expected["last_truth"]
+    # columns added to truth.parquet since the recording are not compared
+    assert {k: got["last_truth"][k] for k in expected["last_truth"]} == expected["last_truth"]

@@ -4,6 +4,7 @@ and pymunk, the executor biasing behaviors. Each case states what must happen an
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import polars as pl
@@ -131,10 +132,32 @@ def test_moderate_odometry_drift_stays_within_localization_tolerance(ddp_run):
 
 
 @pytest.mark.parametrize("seed", [3, 4])
-def test_large_odometry_drift_ends_in_a_clear_failure(ddp_run, seed):
-    """Dead reckoning off by more than the localization radius: At(doorb) comes too early
-    (go-in-rm finds no door and times out) or never (go-to-door times out)."""
+def test_large_odometry_drift_is_corrected_by_localization_on_the_laser(ddp_run, seed):
+    """Odometry 8x noisier: dead reckoning is soon off by more than the door radius, but
+    the pose estimate (Monte Carlo localization against the floor plan) is not."""
     run = ddp_run(MISSION, seed=seed, seconds=110, faults={"odometry_drift": 8.0})
+    assert run.summary["goal_status"] == "reached"
+    assert run.region_at(float(run.truth["time"][-1])) == "roomb"
+    t = run.truth
+    odom = ((t["x"] - t["odom_x"]) ** 2 + (t["y"] - t["odom_y"]) ** 2).sqrt().max()
+    est = ((t["x"] - t["est_x"]) ** 2 + (t["y"] - t["est_y"]) ** 2).sqrt().max()
+    assert odom > 1.0 and est < 0.6, (odom, est)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_large_odometry_drift_with_dead_reckoning_alone_ends_in_a_clear_failure(
+    ddp_run, tmp_path, seed
+):
+    """``pose = "odometry"``: At(doorb) comes too early (go-in-rm finds no door and times
+    out) or never (go-to-door times out); either way a time-out and a clear reason."""
+    folder = tmp_path / "mission"
+    shutil.copytree(MISSION, folder)
+    scenario = folder / "scenario.toml"
+    text = scenario.read_text().replace('"../../', f'"{MISSION.parents[1]}/')
+    scenario.write_text(
+        text.replace("at_door_m = [1.3, 1.6]", 'at_door_m = [1.3, 1.6]\npose = "odometry"')
+    )
+    run = ddp_run(folder, seed=seed, seconds=110, faults={"odometry_drift": 8.0})
     replans = events(run, "replan")
     assert replans and replans[0]["reason"].startswith("time-out: go-")
     status = run.summary["goal_status"]

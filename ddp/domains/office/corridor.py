@@ -17,8 +17,9 @@ from ddp.sim.arena import point_in_polygon
 Point = tuple[float, float]
 
 
-class CorridorLocalizer:
-    """``update(pose)`` is True on the tick the estimate re-enters the corridor."""
+class RegionLocalizer:
+    """``update(pose)`` is True on the tick the estimate comes (back) well inside the region
+    (the corridor, or a room), after having been outside it."""
 
     def __init__(self, polygon: Sequence[Point], margin_m: float = 0.3) -> None:
         self.polygon = [tuple(p) for p in polygon]

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 from ddp.domains.office import errand, faults
 from ddp.domains.office.behaviors import office_behaviors
 from ddp.domains.office.localization import Door, OfficeLocalization
+from ddp.domains.office.mcl import LikelihoodField, MonteCarloLocalizer
 from ddp.domains.office.percepts import OfficePerception
 from ddp.executive.domain import Domain, Section
+from ddp.executive.localization import Setting
 from ddp.tomlfile import Table
 
 # simulated seconds an operator of each schema may run before the executor gives up on it
@@ -22,11 +23,17 @@ class LocalizationOptions:
 
     ``at_door_m``: enter / leave radius (m) around a door's centre for ``At(door)``;
     ``corridor_margin_m``: ``InCorridor`` when the estimate is this far inside the
-    corridor again (``None``, written ``false``: off).
+    corridor again (``None``, written ``false``: off); ``pose``: where the pose estimate
+    comes from, ``"mcl"`` (Monte Carlo localization on the laser against the floor plan,
+    the default) or ``"odometry"`` (dead reckoning alone); ``room_margin_m``: with
+    ``mcl``, ``InRoom(room)`` when the estimate is this far inside a room (``false``: off),
+    so that a room entered by mistake is noticed.
     """
 
     at_door_m: tuple[float, float] = (0.6, 0.9)
     corridor_margin_m: float | None = 0.3
+    pose: str = "mcl"  # "mcl": Monte Carlo localization on the laser; "odometry": dead reckoning
+    room_margin_m: float | None = 0.8  # InRoom(r) from the estimate this deep in r (mcl only)
 
 
 def parse_localization(table: Table) -> LocalizationOptions:
@@ -46,18 +53,53 @@ def parse_localization(table: Table) -> LocalizationOptions:
         isinstance(margin, bool) or not isinstance(margin, int | float) or margin < 0
     ):
         raise table.error("corridor_margin_m", "'corridor_margin_m' must be >= 0 (m) or false")
+    pose = data.get("pose", "mcl")
+    if pose not in POSE_SOURCES:
+        raise table.error("pose", f"'pose' must be one of {', '.join(map(repr, POSE_SOURCES))}")
+    room = data.get("room_margin_m", 0.8)
+    if room is not False and (
+        isinstance(room, bool) or not isinstance(room, int | float) or room < 0
+    ):
+        raise table.error("room_margin_m", "'room_margin_m' must be >= 0 (m) or false")
     return LocalizationOptions(
-        (float(radius[0]), float(radius[1])), None if margin is False else float(margin)
+        (float(radius[0]), float(radius[1])),
+        None if margin is False else float(margin),
+        pose,
+        None if room is False else float(room),
     )
 
 
-def localization(arena: Any, options: LocalizationOptions | None) -> OfficeLocalization:
+POSE_SOURCES = ("mcl", "odometry")
+
+
+def localization(setting: Setting, options: LocalizationOptions | None) -> OfficeLocalization:
+    """The office's belief source, on the floor plan the robot is given."""
     options = options or LocalizationOptions()
+    plan = setting.floor_plan
+    mcl = None
+    if options.pose == "mcl":
+        spec = setting.spec
+        mcl = MonteCarloLocalizer(
+            LikelihoodField.for_arena(plan),
+            setting.start_pose,
+            spec.laser_angles(),
+            spec.laser_x_m,
+            spec.laser_range_m,
+            seed=setting.seed,
+        )
+    rooms = (
+        [(r.name, r.polygon) for r in plan.rooms]
+        if mcl is not None and options.room_margin_m is not None
+        else []
+    )
     return OfficeLocalization(
-        [Door.from_arena(d) for d in arena.doors],
+        [Door.from_arena(d) for d in plan.doors],
         options.at_door_m,
-        arena.corridor,
+        plan.corridor,
         options.corridor_margin_m,
+        mcl,
+        rooms,
+        options.room_margin_m or 0.0,
     )
 
 
@@ -66,7 +108,7 @@ DOMAIN = Domain(
     behaviors=office_behaviors,
     perception=OfficePerception,
     localization=localization,
-    localization_keys=frozenset({"at_door_m", "corridor_margin_m"}),
+    localization_keys=frozenset({"at_door_m", "corridor_margin_m", "pose", "room_margin_m"}),
     parse_localization=parse_localization,
     operator_timeouts_s=OPERATOR_TIMEOUTS_S,
     sections={

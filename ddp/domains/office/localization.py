@@ -20,7 +20,8 @@ import numpy as np
 
 from ddp.beliefbase.atoms import Atom
 from ddp.beliefbase.records import Source
-from ddp.domains.office.corridor import CorridorLocalizer
+from ddp.domains.office.corridor import RegionLocalizer
+from ddp.domains.office.mcl import MonteCarloLocalizer
 from ddp.executive.localization import BeliefChange, ChangeKind
 
 
@@ -97,7 +98,11 @@ class DoorLocalizer:
 class OfficeLocalization:
     """Doors and the corridor as beliefs: ``At(door)`` (mirrored to the recognizer, so
     that ``holds At(?d) at t4`` can bind), ``InCorridor`` on re-entering the corridor,
-    and ``DoorOf(door, room)`` from the floor plan."""
+    and ``DoorOf(door, room)`` from the floor plan.
+
+    The pose comes from ``mcl`` (Monte Carlo localization on the laser against the floor
+    plan) when given, else from the odometry (dead reckoning).
+    """
 
     mirrored = frozenset({"At"})
 
@@ -107,18 +112,32 @@ class OfficeLocalization:
         at_door_m: tuple[float, float] = (0.6, 0.9),
         corridor: Sequence[tuple[float, float]] | None = None,
         corridor_margin_m: float | None = 0.3,
+        mcl: MonteCarloLocalizer | None = None,
+        rooms: Sequence[tuple[str, Sequence[tuple[float, float]]]] = (),
+        room_margin_m: float = 0.8,
     ) -> None:
         self.doors = DoorLocalizer(doors, *at_door_m)
         self.corridor = (
-            CorridorLocalizer(corridor, corridor_margin_m)
+            RegionLocalizer(corridor, corridor_margin_m)
             if corridor is not None and corridor_margin_m is not None
             else None
         )
+        self.mcl = mcl
+        # rooms the estimate is well inside of: InRoom(room) (where the robot really is,
+        # e.g. in a room it entered by mistake); only given with a corrected estimate
+        self.rooms = [(name, RegionLocalizer(poly, room_margin_m)) for name, poly in rooms]
+        self.pose_estimate: tuple[float, float, float] | None = None
 
     def static_facts(self) -> list[Atom]:
         return self.doors.door_facts()
 
-    def update(self, pose_world: Sequence[float]) -> list[BeliefChange]:
+    def update(self, odometry_pose: Sequence[float], readings: Any = None) -> list[BeliefChange]:
+        if self.mcl is not None:
+            fresh = readings is not None and readings.laser_fresh
+            pose_world = self.mcl.update(odometry_pose, readings.laser_m if fresh else None)
+        else:
+            pose_world = tuple(float(v) for v in odometry_pose[:3])
+        self.pose_estimate = pose_world
         out: list[BeliefChange] = []
         for change in self.doors.update(pose_world):
             if change.kind == ChangeKind.ASSERT:
@@ -131,4 +150,9 @@ class OfficeLocalization:
             where = {"region": "corridor", "pose": [round(float(v), 4) for v in pose_world]}
             source = Source("localization", where)
             out.append(BeliefChange(ChangeKind.ASSERT, Atom("InCorridor"), source))
+        for name, region in self.rooms:
+            if region.update(pose_world):
+                where = {"region": name, "pose": [round(float(v), 4) for v in pose_world]}
+                source = Source("localization", where)
+                out.append(BeliefChange(ChangeKind.ASSERT, Atom("InRoom", (name,)), source))
         return out

@@ -43,6 +43,7 @@ def test_bad_radii():
 class _LoopState:
     def __init__(self, pose):
         self.odometry_pose = pose
+        self.readings = None  # no laser: the office localization uses the odometry as is
         self.emitted = []
 
     def emit(self, event):

@@ -1,0 +1,211 @@
+"""Monte Carlo localization on the laser against the known floor plan.
+
+The robot's pose estimate must stay right over a long errand: dead reckoning alone
+drifted 1.7-10.8 m after a few room visits. A particle filter (Thrun, Burgard & Fox,
+*Probabilistic Robotics*, ch. 8) keeps it right with the floor plan the robot is given
+(walls and pillars; never the simulator's state, so a closed door or a box it does not
+know of is just unexplained range):
+
+- **motion**: each particle moves by the odometry increment since the last update, in its
+  own frame, with noise growing with the distance and the turn. Odometry errs
+  systematically (a wrong wheel radius: a distance scale; a turn scale; a heading drift
+  per metre), which per-step noise cannot follow, so each particle also carries its own
+  guess of the three calibration factors, and resampling keeps the guesses that explain
+  the scans (self-calibrating MCL);
+- **sensor**: the *likelihood field* model: a beam's end point should lie on a mapped
+  surface; a precomputed grid holds each cell's distance to the nearest one, so weighing
+  all particles is one array lookup (no ray casting per particle). A mixture with a
+  uniform term keeps unmapped obstacles from ruining a particle;
+- **resampling**: low-variance, when the effective sample size falls below half.
+
+The estimate is the weighted mean. Everything is seeded: a run is reproducible.
+
+>>> import numpy as np
+>>> field = LikelihoodField.for_segments(np.array([[0.0, 0.0, 4.0, 0.0]]), np.zeros((0, 3)))
+>>> [round(float(d), 1) for d in field.distance(np.array([1.0, 1.0]), np.array([0.0, 0.5]))]
+[0.0, 0.5]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from ddp.sim.raycast import wall_edges
+
+
+class LikelihoodField:
+    """Distance (m) from each grid cell to the nearest mapped surface, capped at ``cap_m``."""
+
+    def __init__(
+        self, grid: np.ndarray, x0: float, y0: float, resolution_m: float, cap_m: float
+    ) -> None:
+        self.grid = grid
+        self.x0, self.y0 = x0, y0
+        self.resolution_m = resolution_m
+        self.cap_m = cap_m
+        self.ny, self.nx = grid.shape
+
+    @classmethod
+    def for_segments(
+        cls,
+        segments: np.ndarray,
+        circles: np.ndarray,
+        resolution_m: float = 0.05,
+        cap_m: float = 1.0,
+        margin_m: float = 1.0,
+    ) -> LikelihoodField:
+        """From segments (rows ax, ay, bx, by) and circles (rows cx, cy, r)."""
+        pts = np.vstack([segments[:, :2], segments[:, 2:]]) if len(segments) else np.zeros((1, 2))
+        x0, y0 = pts.min(axis=0) - margin_m
+        x1, y1 = pts.max(axis=0) + margin_m
+        xs = x0 + resolution_m * (np.arange(int(math.ceil((x1 - x0) / resolution_m))) + 0.5)
+        ys = y0 + resolution_m * (np.arange(int(math.ceil((y1 - y0) / resolution_m))) + 0.5)
+        gx, gy = np.meshgrid(xs, ys)
+        best = np.full(gx.shape, cap_m)
+        for ax, ay, bx, by in segments:
+            ex, ey = bx - ax, by - ay
+            len2 = ex * ex + ey * ey or 1e-12
+            s = np.clip(((gx - ax) * ex + (gy - ay) * ey) / len2, 0.0, 1.0)
+            np.minimum(best, np.hypot(gx - ax - s * ex, gy - ay - s * ey), out=best)
+        for cx, cy, r in circles:
+            np.minimum(best, np.abs(np.hypot(gx - cx, gy - cy) - r), out=best)
+        return cls(best, float(x0), float(y0), resolution_m, cap_m)
+
+    @classmethod
+    def for_arena(cls, arena: object, resolution_m: float = 0.05) -> LikelihoodField:
+        """The floor plan's walls (their rectangles) and round obstacles."""
+        circles = np.array(
+            [(o.center[0], o.center[1], o.radius_m) for o in arena.obstacles], dtype=float
+        ).reshape(-1, 3)
+        return cls.for_segments(wall_edges(arena.walls), circles, resolution_m)
+
+    def distance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Distance to the nearest surface at each point (``cap_m`` off the grid)."""
+        i = ((y - self.y0) / self.resolution_m).astype(np.intp)
+        j = ((x - self.x0) / self.resolution_m).astype(np.intp)
+        inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
+        out = np.full(x.shape, self.cap_m)
+        out[inside] = self.grid[i[inside], j[inside]]
+        return out
+
+
+class MonteCarloLocalizer:
+    """A particle filter over (x, y, theta), fed with odometry poses and laser scans."""
+
+    def __init__(
+        self,
+        field: LikelihoodField,
+        start: Sequence[float],
+        beam_angles: np.ndarray,
+        laser_x_m: float,
+        laser_range_m: float,
+        particles: int = 200,
+        seed: int = 0,
+        beam_step: int = 2,
+        sigma_hit_m: float = 0.1,
+        z_rand: float = 0.15,
+        start_sigma: tuple[float, float] = (0.05, 0.03),
+        calibration_sigma: tuple[float, float, float] = (0.12, 0.08, 0.08),
+    ) -> None:
+        self.field = field
+        self.rng = np.random.default_rng([seed, 23])
+        self.n = particles
+        x, y, a = (float(v) for v in start[:3])
+        s_xy, s_a = start_sigma
+        self.x = x + s_xy * self.rng.standard_normal(particles)
+        self.y = y + s_xy * self.rng.standard_normal(particles)
+        self.a = a + s_a * self.rng.standard_normal(particles)
+        s_scale, s_turn, s_drift = calibration_sigma
+        self.k_dist = 1.0 + s_scale * self.rng.standard_normal(particles)
+        self.k_turn = 1.0 + s_turn * self.rng.standard_normal(particles)
+        self.drift = s_drift * self.rng.standard_normal(particles)  # rad per metre
+        self.w = np.full(particles, 1.0 / particles)
+        self.beams = slice(0, None, beam_step)
+        ang = np.asarray(beam_angles, dtype=float)[self.beams]
+        self.cos_b, self.sin_b = np.cos(ang), np.sin(ang)
+        self.laser_x_m = laser_x_m
+        self.max_m = laser_range_m - 0.05
+        self.inv_2s2 = 1.0 / (2.0 * sigma_hit_m * sigma_hit_m)
+        self.z_hit, self.z_rand = 1.0 - z_rand, z_rand
+        self._odom: tuple[float, float, float] | None = None
+        self._moved = (0.0, 0.0)  # distance, turn since the last sensor update
+        self.estimate = (x, y, a)
+        self.updates = 0
+
+    def update(
+        self, odom: Sequence[float], laser_m: np.ndarray | None
+    ) -> tuple[float, float, float]:
+        """Move by the odometry increment; weigh and resample with a fresh scan (``None``:
+        no new scan this tick). The new estimate (x, y, theta), world frame."""
+        ox, oy, oa = float(odom[0]), float(odom[1]), float(odom[2])
+        if self._odom is None:
+            self._odom = (ox, oy, oa)
+            return self.estimate
+        px, py, pa = self._odom
+        self._odom = (ox, oy, oa)
+        c, s = math.cos(pa), math.sin(pa)
+        dx, dy = ox - px, oy - py
+        fwd, side = c * dx + s * dy, -s * dx + c * dy  # in the previous odometry frame
+        turn = math.atan2(math.sin(oa - pa), math.cos(oa - pa))
+        dist = math.hypot(fwd, side)
+        if dist > 1e-9 or abs(turn) > 1e-9:
+            self._move(fwd, side, turn, dist)
+            d, t = self._moved
+            self._moved = (d + dist, t + abs(turn))
+        if laser_m is not None and (self._moved[0] > 0.05 or self._moved[1] > 0.05):
+            self._sense(np.asarray(laser_m, dtype=float)[self.beams])
+            self._moved = (0.0, 0.0)
+        w = self.w
+        self.estimate = (
+            float(w @ self.x),
+            float(w @ self.y),
+            math.atan2(float(w @ np.sin(self.a)), float(w @ np.cos(self.a))),
+        )
+        return self.estimate
+
+    def _move(self, fwd: float, side: float, turn: float, dist: float) -> None:
+        n, rng = self.n, self.rng
+        s_trans = 0.03 * dist + 0.0005
+        s_rot = 0.03 * abs(turn) + 0.01 * dist + 0.0003
+        f = fwd * self.k_dist + s_trans * rng.standard_normal(n)
+        lat = side * self.k_dist + s_trans * rng.standard_normal(n)
+        c, s = np.cos(self.a), np.sin(self.a)
+        self.x += c * f - s * lat
+        self.y += s * f + c * lat
+        self.a += turn * self.k_turn - self.drift * dist + s_rot * rng.standard_normal(n)
+
+    def _sense(self, ranges: np.ndarray) -> None:
+        hit = ranges < self.max_m
+        if hit.sum() < 4:
+            return
+        r = ranges[hit]
+        bx = self.laser_x_m + r * self.cos_b[hit]  # end points, body frame
+        by = r * self.sin_b[hit]
+        c, s = np.cos(self.a)[:, None], np.sin(self.a)[:, None]
+        wx = self.x[:, None] + c * bx - s * by
+        wy = self.y[:, None] + s * bx + c * by
+        d = self.field.distance(wx, wy)
+        like = np.log(self.z_hit * np.exp(-d * d * self.inv_2s2) + self.z_rand).sum(axis=1)
+        logw = np.log(self.w + 1e-300) + like
+        logw -= logw.max()
+        w = np.exp(logw)
+        self.w = w / w.sum()
+        self.updates += 1
+        if 1.0 / float(self.w @ self.w) < self.n / 2:
+            self._resample()
+
+    def _resample(self) -> None:
+        """Low-variance resampling (one random offset, evenly spaced pointers)."""
+        n = self.n
+        pointers = (self.rng.random() + np.arange(n)) / n
+        idx = np.minimum(np.searchsorted(np.cumsum(self.w), pointers), n - 1)
+        self.x, self.y, self.a = self.x[idx], self.y[idx], self.a[idx]
+        # calibration guesses are resampled too, and roughened so they keep adapting
+        rough = 0.003 * self.rng.standard_normal((3, n))
+        self.k_dist = self.k_dist[idx] + rough[0]
+        self.k_turn = self.k_turn[idx] + rough[1]
+        self.drift = self.drift[idx] + rough[2]
+        self.w = np.full(n, 1.0 / n)
