@@ -13,13 +13,15 @@ part's parameters: what ``Control.ground`` does with a part, done here on the AS
 the instances can all be added to ``base``. Two reasons not to leave it to
 ``Control.ground``: clingo's dependency analysis does not see the values of a part's
 parameters, so ``step(k, j)`` grounded with numbers would not be stratified any more (the
-solver, not the grounder, would settle it: several times slower offline); and an argument
-may also be a variable (:func:`variable`), one instance standing for every step.
+solver, not the grounder, would settle it: on a one-hour log some 20,000 atoms, and
+slower); and an argument may also be a variable (:func:`variable`), one instance standing
+for every step.
 :func:`text` prints instances as a program that plain ``clingo`` grounds in ``base``.
 """
 
 from __future__ import annotations
 
+import atexit
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cache
@@ -70,8 +72,10 @@ def parts() -> dict[str, Part]:
         for statement in parsed:
             if statement.ast_type == ast.ASTType.Program:
                 begin, end = statement.location.begin, statement.location.end
-                if sections and begin.line != end.line:
-                    raise ValueError(f"{file}:{begin.line}: a #program directive takes one line")
+                line = lines[begin.line - 1] if sections else ""
+                rest = line[end.column - 1 :].strip() if begin.line == end.line else "?"
+                if sections and (line[: begin.column - 1].strip() or rest[:1] not in ("", "%")):
+                    raise ValueError(f"{file}:{begin.line}: a #program directive takes a line")
                 params = tuple(p.name for p in statement.parameters)
                 first = end.line if sections else 0
                 sections.append((statement.name, params, first, []))
@@ -108,6 +112,13 @@ class _Substitute(ast.Transformer):
 
 
 _INSTANCES: dict[tuple[str, tuple[str, ...]], tuple[ast.AST, ...]] = {}
+
+
+@atexit.register
+def _free() -> None:
+    """Free the ASTs while clingo is still loaded (their finalizers need it)."""
+    _INSTANCES.clear()
+    parts.cache_clear()
 
 
 def statements(name: str, arguments: Sequence[ast.AST] = ()) -> tuple[ast.AST, ...]:

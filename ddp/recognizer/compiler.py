@@ -209,11 +209,12 @@ def _compile_one(
         lines.append(f"bind({name}, u).")
     lines.append("% where each point may lie: the intersection of one interval per condition")
     indexed_lines, direct_lines = list(lines), list(lines)
-    indexed: dict[str, None] = {}
+    indexed: dict[str, str] = {}  # family -> its indexed(...) or indexed_fact(...) fact
     families: set[str] = set()
     for k, p in enumerate(c.points):
         conds = sorted(unary[k], key=lambda sk: _FAMILY_ORDER[sk[1]])
         fams = [f"{kind}({q(used[s].name)})" for s, kind in conds]
+        index_facts = [f"indexed({fam})." for fam in fams]
         families.update(kind for _, kind in conds)
         ids: dict[tuple[str, str], str] = {}
         for n, (s, kind) in enumerate(conds):
@@ -221,6 +222,7 @@ def _compile_one(
         for h in c.holds:
             if order[h.point] == k:
                 fams.append(f"fact({q(h.predicate)}, {_args(h.args)})")
+                index_facts.append(f"indexed_fact({q(h.predicate)}).")
                 families.add("fact")
         if not fams:
             fams = ["all"]
@@ -235,12 +237,8 @@ def _compile_one(
             )
             rules.append(f"{head} :-\n    " + ", ".join([f"bind({name}, {bterm})", *body]) + ".")
         if len(fams) > 1:
-            indexed.update(dict.fromkeys(fams))
-    for fam in indexed:
-        if fam.startswith("fact("):
-            indexed_lines.append(f"indexed_fact({fam[5:].split(',')[0]}).")
-        else:
-            indexed_lines.append(f"indexed({fam}).")
+            indexed.update(zip(fams, index_facts, strict=True))
+    indexed_lines += indexed.values()
     return CompiledChronicle(
         c,
         used,

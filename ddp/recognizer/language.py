@@ -340,7 +340,7 @@ class _Builder:
         for sig, values in [("default", {}), *per_signal.items()]:
             try:
                 _make_params({**defaults, **values})
-            except ValueError as exc:
+            except _BadParams as exc:
                 line = (
                     max(where.get(sig, 1), where.get("default", 1))
                     if sig != "default"
@@ -353,7 +353,7 @@ class _Builder:
             for s in {*c.signals, *per_signal}:
                 try:
                     params[s] = _make_params({**defaults, **per_signal.get(s, {})})
-                except ValueError as exc:
+                except _BadParams as exc:
                     raise InputError(self.path, f"signal {s}: {exc}", c.line, 1) from None
             out.append(replace(c, params=params))
         return out
@@ -500,9 +500,13 @@ class _Builder:
         return tuple(str(t.children[0]) for t in node.children)
 
 
+class _BadParams(ValueError):
+    """Signal settings that make no parameter set (reported as located input errors)."""
+
+
 def _make_params(values: dict[str, float | None]) -> SignalParams:
     p = SignalParams(**{k: v for k, v in values.items() if k in ("hi", "lo", "tol")})
     p = replace(p, min_hi_s=values.get("min_hi"), min_lo_s=values.get("min_lo"))
     if not 0 <= p.lo < p.hi:
-        raise ValueError(f"thresholds need 0 <= lo < hi (lo={p.lo}, hi={p.hi})")
+        raise _BadParams(f"thresholds need 0 <= lo < hi (lo={p.lo}, hi={p.hi})")
     return p

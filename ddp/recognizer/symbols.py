@@ -11,6 +11,7 @@ and this module disagree: a bug, never bad input).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import ClassVar, Self
 
 from clingo import Symbol
@@ -22,6 +23,9 @@ class SymbolError(ValueError):
 
 # clingo raises RuntimeError when a symbol's accessor does not fit its type (``.string`` of a
 # number, ``.name`` of a string): each is caught right around one accessor and reported.
+# The terms' values are memoised: chronicle names, bindings, ticks and point indices recur
+# in every witness, and hashing a symbol (an immutable value) costs far less than reading
+# it through clingo's API.
 
 
 def _function(symbol: Symbol) -> tuple[str, list[Symbol]]:
@@ -33,19 +37,43 @@ def _function(symbol: Symbol) -> tuple[str, list[Symbol]]:
 
 def _string(term: Symbol, field: str, atom: Symbol) -> str:
     try:
+        return _string_value(term)
+    except SymbolError as exc:
+        raise SymbolError(f"{field} of {atom}: {exc}") from None
+
+
+@lru_cache(maxsize=1024)
+def _string_value(term: Symbol) -> str:
+    try:
         return term.string
     except RuntimeError:
-        raise SymbolError(f"{field} of {atom}: expected a string, got {term}") from None
+        raise SymbolError(f"expected a string, got {term}") from None
 
 
 def _number(term: Symbol, field: str, atom: Symbol) -> int:
     try:
+        return _number_value(term)
+    except SymbolError as exc:
+        raise SymbolError(f"{field} of {atom}: {exc}") from None
+
+
+@lru_cache(maxsize=4096)
+def _number_value(term: Symbol) -> int:
+    try:
         return term.number
     except RuntimeError:
-        raise SymbolError(f"{field} of {atom}: expected a number, got {term}") from None
+        raise SymbolError(f"expected a number, got {term}") from None
 
 
 def _binding(term: Symbol, atom: Symbol) -> tuple[str, ...]:
+    try:
+        return _binding_value(term)
+    except SymbolError as exc:
+        raise SymbolError(f"binding of {atom}: {exc}") from None
+
+
+@lru_cache(maxsize=1024)
+def _binding_value(term: Symbol) -> tuple[str, ...]:
     """``u`` -> ``()``; ``b("x", "y")`` -> ``("x", "y")``."""
     try:
         name, arguments = term.name, term.arguments
@@ -54,8 +82,8 @@ def _binding(term: Symbol, atom: Symbol) -> tuple[str, ...]:
     if name == "u" and not arguments:
         return ()
     if name == "b" and arguments:
-        return tuple(_string(a, "binding value", atom) for a in arguments)
-    raise SymbolError(f"binding of {atom}: expected u or b(...), got {term}")
+        return tuple(_string(a, "binding value", term) for a in arguments)
+    raise SymbolError(f"expected u or b(...), got {term}")
 
 
 class _Shown:

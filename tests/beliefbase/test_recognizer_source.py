@@ -7,15 +7,15 @@ from pathlib import Path
 import pytest
 
 from ddp.beliefbase import BeliefBase, Shell, Source
+from ddp.logio import read_log
+from ddp.recognizer import load_chronicles, recognize
 
 FIG3 = Path(__file__).resolve().parents[1] / "data" / "fig3"
 
 
 def test_recognized_in_room_is_believed_with_its_chronicle_and_witness_points():
-    recognizer = pytest.importorskip("ddp.recognizer")
-    logio = pytest.importorskip("ddp.logio")
-    chronicles = recognizer.load_chronicles([FIG3 / "inroom.chr"])
-    occurrences = recognizer.recognize(logio.read_log(FIG3 / "activations.csv"), chronicles)
+    chronicles = load_chronicles([FIG3 / "inroom.chr"])
+    occurrences = recognize(read_log(FIG3 / "activations.csv"), chronicles)
     assert occurrences
     base = BeliefBase()
     occ = occurrences[0]

@@ -229,22 +229,29 @@ def fact_cases(draw: st.DrawFn) -> tuple[Case, list]:
 
 def merged(facts) -> list:
     """The same fact intervals with overlapping or adjacent ones of one atom joined: a belief
-    base holds an atom or not, so online it is asserted once per maximal interval."""
-    by_atom: dict[tuple, list[tuple[int, float]]] = {}
+    base holds an atom or not, so online it is asserted once per maximal interval.
+
+    Computed as plainly as possible (not as ``merge_facts`` does): each interval becomes the
+    set of its ticks, an open one (``end`` None) reaching a tick past every finite end; the
+    sets of an atom are united and read back as maximal runs of consecutive ticks.
+    """
+    finite = [t for _, _, start, end in facts for t in (start, end) if t is not None]
+    beyond = max(finite, default=0) + 1
+    held: dict[tuple, set[int]] = {}
     for pred, args, start, end in facts:
-        by_atom.setdefault((pred, args), []).append((start, float("inf") if end is None else end))
+        last = beyond if end is None else end
+        held.setdefault((pred, args), set()).update(range(start, last + 1))
     out = []
-    for (pred, args), spans in by_atom.items():
-        spans.sort()
-        cur_s, cur_e = spans[0]
-        for s, e in spans[1:]:
-            if s <= cur_e + 1:
-                cur_e = max(cur_e, e)
-            else:
-                out.append((pred, args, cur_s, cur_e))
-                cur_s, cur_e = s, e
-        out.append((pred, args, cur_s, cur_e))
-    return [(p, a, s, None if e == float("inf") else int(e)) for p, a, s, e in out]
+    for (pred, args), ticks in held.items():
+        run: list[int] = []
+        for t in sorted(ticks):
+            if run and t != run[-1] + 1:
+                out.append((pred, args, run[0], run[-1]))
+                run = []
+            run.append(t)
+        if run:
+            out.append((pred, args, run[0], None if run[-1] == beyond else run[-1]))
+    return out
 
 
 def run_online_with_facts(chronicles, case: Case, facts) -> list:

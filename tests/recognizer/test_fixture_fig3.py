@@ -14,6 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import ddp.recognizer as rec
+from ddp.recognizer.symbols import OccurrenceAtom, WitnessAtom, shown_atom
+
 from . import reference as ref
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "fig3"
@@ -99,16 +102,6 @@ def test_paper_gestalt_statement(data, params, a, c, holds):
 
 # ---------------------------------------------------------------------- the recognizer
 
-try:
-    import ddp.recognizer as rec
-
-    HAVE_API = all(hasattr(rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer"))
-except ImportError:  # pragma: no cover
-    HAVE_API = False
-needs_recognizer = pytest.mark.skipif(
-    not HAVE_API, reason="ddp.recognizer does not export its API yet"
-)
-
 
 @pytest.fixture(scope="module")
 def chronicles():
@@ -132,7 +125,6 @@ def check_occurrences(occs, data, params) -> None:
         assert lo - 1e-9 <= o.points[p] * DT_S <= hi + 1e-9
 
 
-@needs_recognizer
 def test_offline_recognize(chronicles, data, params):
     from ddp.logio import read_log
 
@@ -141,7 +133,6 @@ def test_offline_recognize(chronicles, data, params):
     check_occurrences(rec.recognize(log, chronicles), data, params)
 
 
-@needs_recognizer
 def test_online_recognizer(chronicles, data, params):
     from ddp.logio import read_log
 
@@ -159,7 +150,6 @@ def test_online_recognizer(chronicles, data, params):
     assert 276 <= found[0].reported_tick <= 279
 
 
-@needs_recognizer
 @pytest.mark.parametrize("online", [False, True])
 def test_replay_json_through_the_cli(capsys, online):
     from ddp.cli import main
@@ -185,7 +175,6 @@ def test_replay_json_through_the_cli(capsys, online):
         assert 276 <= got["reported_tick"] <= 279
 
 
-@needs_recognizer
 @pytest.mark.parametrize(
     ("a", "c", "holds"), [(20, 24, True), (16, 23, True), (16, 24, True), (16, 25, False)]
 )
@@ -219,7 +208,6 @@ end
 """
 
 
-@needs_recognizer
 def test_spec_example_text(tmp_path, data, params):
     from ddp.logio import read_log
 
@@ -229,7 +217,6 @@ def test_spec_example_text(tmp_path, data, params):
     check_occurrences(rec.recognize(read_log(DATA / "activations.csv"), chronicles), data, params)
 
 
-@needs_recognizer
 @pytest.mark.parametrize("bound_s", [15.0, 15.3, 20.0])
 def test_within_bound_on_the_fixture(tmp_path, bound_s):
     # t - t0 >= 276 - 123 = 15.3 s for every assignment at t = 276 (t0 <= 12.3 s): a tighter
@@ -261,7 +248,6 @@ def _cli(args: list[str], capsys) -> str:
     return capsys.readouterr().out
 
 
-@needs_recognizer
 def test_qa_json_lists_the_reference_runs_and_edges(capsys, data, params):
     out = _cli(
         ["qa", str(DATA / "activations.csv"), "-c", str(DATA / "inroom.chr"), "--json"], capsys
@@ -277,7 +263,6 @@ def test_qa_json_lists_the_reference_runs_and_edges(capsys, data, params):
         assert [(e["t1"], e["t2"]) for e in s["fall"]] == ref.edges(x, p, False)
 
 
-@needs_recognizer
 def test_compiled_program_with_qa_facts_recognizes_in_plain_clingo(capsys, tmp_path):
     """``ddp compile`` + ``ddp qa --asp``, solved by clingo alone: the same occurrence."""
     import clingo
@@ -292,10 +277,11 @@ def test_compiled_program_with_qa_facts_recognizes_in_plain_clingo(capsys, tmp_p
     ctl.ground([("base", [])])
     shown: list[clingo.Symbol] = []
     ctl.solve(on_model=lambda m: shown.extend(m.symbols(shown=True)))
-    occ = [s for s in shown if s.name == "occurrence"]
-    assert len(occ) == 1
-    assert occ[0].arguments[-1].number == EXPECTED[0]["tick"]
-    witness = {s.arguments[3].number: s.arguments[4].number for s in shown if s.name == "witness"}
+    atoms = [shown_atom(s) for s in shown]
+    occ = [a for a in atoms if isinstance(a, OccurrenceAtom)]
+    assert occ == [OccurrenceAtom("InRoom", (), EXPECTED[0]["tick"])]
+    witness = {a.point: a.point_tick for a in atoms if isinstance(a, WitnessAtom)}
+    assert sorted(witness) == list(range(len(POINTS)))
     assert witness[POINTS.index("t4")] == EXPECTED[0]["fact"]["tick"]
 
 
@@ -325,7 +311,6 @@ FACTS = [
 ]
 
 
-@needs_recognizer
 def test_parameterized_inroom_with_belief_base_facts(tmp_path, data, params):
     """The paper's At(Door_A)[t4] extension: one occurrence per binding, each dated by the
     latest t4 its own facts allow (rooma: 246; roomb: 240)."""
@@ -364,7 +349,6 @@ def test_parameterized_inroom_with_belief_base_facts(tmp_path, data, params):
         )
 
 
-@needs_recognizer
 def test_parameterized_inroom_online(tmp_path, data, params):
     from .strategies import Case, run_online_with_facts
 

@@ -12,15 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import ddp.recognizer as rec
+
 from . import reference as ref
 from .strategies import Case, frame_of, load_text, run_online
-
-try:
-    import ddp.recognizer as rec
-
-    HAVE_API = all(hasattr(rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer"))
-except ImportError:  # pragma: no cover
-    HAVE_API = False
 
 
 def chron(points, gestalts, bounds=(), fact_point=None) -> ref.Chron:
@@ -128,7 +123,6 @@ def test_reference(name):
     assert ref.recognize_exhaustive(case.data, case.params, case.chrons[0]) == occs
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 @pytest.mark.parametrize("name", CASES)
 def test_offline_and_online(name):
     case, expect = as_case(name), CASES[name][3]
@@ -145,7 +139,6 @@ def test_offline_and_online(name):
 # ---------------------------------------------------------------------- bad input
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 @pytest.mark.parametrize(
     ("body", "line"),
     [
@@ -164,7 +157,6 @@ def test_bad_chronicle_text_is_an_input_error_at_its_line(body, line):
     assert str(exc.value).split(":")[1] == str(line)
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_missing_signal_is_named():
     from ddp.errors import InputError
 
@@ -190,18 +182,15 @@ def params_of(text: str, name: str = "X", dt_s: float = 0.025) -> dict[str, tupl
     }
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_default_parameters():
     assert params_of("") == {"A": (0.8, 0.2, 1, 1, 0.05), "B": (0.8, 0.2, 1, 1, 0.05)}
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_default_applies_first_whatever_its_place():
     got = params_of("signal A hi=0.7\nsignal default hi=0.9 min=0.1s\n")
     assert got == {"A": (0.7, 0.2, 4, 4, 0.05), "B": (0.9, 0.2, 4, 4, 0.05)}
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_later_statements_override_key_by_key():
     got = params_of("signal A min=0.1s tol=0.1\nsignal A min_hi=50ms\nsignal B min_lo=50ms\n")
     assert got["A"] == (0.8, 0.2, 2, 4, 0.1)
@@ -210,12 +199,10 @@ def test_later_statements_override_key_by_key():
     assert got["A"][2:4] == (4, 4)
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_minimum_durations_are_at_least_one_tick():
     assert params_of("signal A min=5ms\n")["A"][2:4] == (1, 1)
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_signal_statements_apply_to_their_own_file_only(tmp_path):
     one, two = tmp_path / "one.chr", tmp_path / "two.chr"
     one.write_text("signal A hi=0.6\n" + BODY.format(name="One"))
@@ -225,7 +212,6 @@ def test_signal_statements_apply_to_their_own_file_only(tmp_path):
     assert chronicles["Two"].tick_params("A", 0.025).hi == 0.8
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_chronicle_names_are_unique_across_files(tmp_path):
     from ddp.errors import InputError
 
@@ -251,7 +237,6 @@ def far_case(n: int, dt_s: float) -> Case:
     return Case({"A": a, "B": b}, {"A": P1, "B": P1}, (c,), dt_s)
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 @pytest.mark.parametrize(("n", "dt_s"), [(100, 10.0), (40 * 60 * 12, 1 / 40)])
 def test_online_keeps_evidence_older_than_ten_minutes(n, dt_s):
     """Spec: online reports exactly the offline occurrences; nothing bounds p1 - t here."""
@@ -281,7 +266,6 @@ def far3_case(n: int, dt_s: float, period: int) -> Case:
     return Case({"A": a, "B": b, "C": c}, {"A": P1, "B": P1, "C": P1}, (ch,), dt_s)
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 @pytest.mark.parametrize(
     ("n", "dt_s", "period"), [(100, 10.0, 10), (40 * 60 * 12, 1 / 40, 40 * 10)]
 )
@@ -296,7 +280,6 @@ def test_online_keeps_old_evidence_behind_later_runs(n, dt_s, period):
     assert [o.tick for o in online] == [n - 10]
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_online_keeps_an_old_fact_interval_behind_a_later_one():
     """holds At(?d) at p0, At(da) held over 0-4 and again over 10-14; only 0-4 meets A's H
     run: recognized at 90 (dt = 10 s, so 86 ticks are 14 minutes) — online as offline."""
@@ -325,7 +308,6 @@ def test_online_keeps_an_old_fact_interval_behind_a_later_one():
     assert [(o.fact_args, o.tick) for o in online] == [(("da",), 90)]
 
 
-@pytest.mark.skipif(not HAVE_API, reason="ddp.recognizer does not export its API yet")
 def test_online_forgetting_never_starts_a_second_occurrence():
     """Found by the mixed-pace property: [p0, p1] hi(S) and a free recognition point; S's
     H runs at 51-54, 58 and 117-119 (30 s ticks). R is every tick from 53 on — one

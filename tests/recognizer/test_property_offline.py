@@ -6,13 +6,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ddp.recognizer import recognize
+
 from . import reference as ref
 from .strategies import Case, cases, frame_of, load_text
-
-_rec = pytest.importorskip("ddp.recognizer")
-if not all(hasattr(_rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer")):
-    pytest.skip("ddp.recognizer does not export its API yet", allow_module_level=True)
-recognize = _rec.recognize
 
 
 def check_against_reference(case: Case, occs) -> None:

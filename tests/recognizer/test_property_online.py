@@ -2,18 +2,14 @@
 
 from __future__ import annotations
 
-import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
+from ddp.recognizer import recognize
 
 from . import reference as ref
 from .strategies import Case, cases, frame_of, load_text, run_online, trigger_for
 from .test_property_offline import check_against_reference
-
-_rec = pytest.importorskip("ddp.recognizer")
-if not all(hasattr(_rec, n) for n in ("recognize", "load_chronicles", "OnlineRecognizer")):
-    pytest.skip("ddp.recognizer does not export its API yet", allow_module_level=True)
-recognize = _rec.recognize
 
 
 def key(o) -> tuple:

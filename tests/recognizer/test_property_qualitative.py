@@ -8,16 +8,13 @@ chronicle it was rendered from.
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import ddp.recognizer.qualitative as qual
+
 from . import reference as ref
 from .strategies import DT_S, cases, history, params
-
-qual = pytest.importorskip("ddp.recognizer.qualitative")
-if not all(hasattr(qual, n) for n in ("qualitative", "TickParams", "item_holds")):
-    pytest.skip("ddp.recognizer.qualitative lacks its API", allow_module_level=True)
 
 NAMES = {qual.H: "H", qual.L: "L", qual.M: "M"}
 

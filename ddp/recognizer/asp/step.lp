@@ -4,9 +4,10 @@
 % either once per step with numbers (k = 0, j = 1; k = 1, j = 2; ...: the program stays
 % stratified and clingo computes its single model while grounding; for long logs) or once
 % with the variables K, J (one set of rules for every step, which clingo's solver settles;
-% fewer rules to ground, for the small windows of online recognition). Every rule has the
-% literal step(C, k, j) (chronicles.lp): the steps of the chronicle, a check when k and j
-% are numbers, their domain when they are variables.
+% fewer rules to ground, for the small windows of online recognition). The rules that
+% relate point k to point j, and top (no step after a recognition point), have the literal
+% step(C, k, j) (chronicles.lp): a check when k and j are numbers, their domain when they
+% are variables.
 
 % Within a class Y (the runs and edges points k and j share), piece [A, Z] of point k
 % gives the latest p_k < z for z in [A+1, A'], A' the start of the class's next piece.
@@ -14,9 +15,9 @@
 top(C, B, k, Y, M) :- piece(C, B, k, _, _, Y),
     M = #max { A : piece(C, B, k, A, _, Y) }, step(C, k, j).
 next(C, B, k, A, A2) :- piece(C, B, k, A, _, Y), top(C, B, k, Y, M), A < M,
-    A2 = #min { A3 : piece(C, B, k, A3, _, Y), A3 > A }, step(C, k, j).
-range(C, B, k, A, A2, Y) :- next(C, B, k, A, A2), piece(C, B, k, A, _, Y), step(C, k, j).
-range(C, B, k, A, inf, Y) :- top(C, B, k, Y, A), step(C, k, j).
+    A2 = #min { A3 : piece(C, B, k, A3, _, Y), A3 > A }.
+range(C, B, k, A, A2, Y) :- next(C, B, k, A, A2), piece(C, B, k, A, _, Y).
+range(C, B, k, A, inf, Y) :- top(C, B, k, Y, A).
 
 % That range met with the admissible intervals of point j in the class: a tracking part
 % (p_k = z - 1, for z <= Z+1) and a constant part (p_k = Z, the piece's last tick).
@@ -26,8 +27,8 @@ track(C, B, j, Lo, (Hi+Z+1-|Hi-Z-1|)/2, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
     piece(C, B, k, A, Z, _), Lo <= Z+1, step(C, k, j).
 hold(C, B, j, (Lo+Z+2+|Lo-Z-2|)/2, Hi, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
     piece(C, B, k, A, Z, _), Z+2 <= Hi, step(C, k, j).
-cand(C, B, j, L, H, Y) :- track(C, B, j, L, H, Y, _), step(C, k, j).
-cand(C, B, j, L, H, Y) :- hold(C, B, j, L, H, Y, _), step(C, k, j).
+cand(C, B, j, L, H, Y) :- track(C, B, j, L, H, Y, _).
+cand(C, B, j, L, H, Y) :- hold(C, B, j, L, H, Y, _).
 cform(C, B, j, L, P, D+1, V) :- track(C, B, j, L, _, _, A), form(C, B, k, A, P, D, V),
     step(C, k, j).
 cform(C, B, j, L, k, 1, inf) :- track(C, B, j, L, _, _, _), step(C, k, j).
@@ -38,15 +39,13 @@ cform(C, B, j, L, k, neg, Z) :- hold(C, B, j, L, _, _, A), piece(C, B, k, A, Z, 
 
 % Metric bounds on point j:  p_j - p_P <= D  <=>  D_P <= D and z <= V_P + D.
 broken(C, B, j, L) :- cand(C, B, j, L, _, _), within(C, P, j, D),
-    cform(C, B, j, L, P, DP, _), DP > D, step(C, k, j).
+    cform(C, B, j, L, P, DP, _), DP > D.
 cut(C, B, j, L, U) :- cand(C, B, j, L, _, _),
-    U = #min { inf, -1; V + D, P : within(C, P, j, D), cform(C, B, j, L, P, _, V) },
-    step(C, k, j).
+    U = #min { inf, -1; V + D, P : within(C, P, j, D), cform(C, B, j, L, P, _, V) }.
 piece(C, B, j, L, (H+U-|H-U|)/2, Y) :- cand(C, B, j, L, H, Y), cut(C, B, j, L, U), L <= U,
-    not broken(C, B, j, L), step(C, k, j).
-form(C, B, j, L, P, D, V) :- piece(C, B, j, L, _, _), cform(C, B, j, L, P, D, V),
-    step(C, k, j).
+    not broken(C, B, j, L).
+form(C, B, j, L, P, D, V) :- piece(C, B, j, L, _, _), cform(C, B, j, L, P, D, V).
 
 % Point j as a recognition point.
-rpiece(C, B, A, Z) :- piece(C, B, j, A, Z, _), last(C, j), step(C, k, j).
-rform(C, B, A, P, D, V) :- form(C, B, j, A, P, D, V), last(C, j), step(C, k, j).
+rpiece(C, B, A, Z) :- piece(C, B, j, A, Z, _), last(C, j).
+rform(C, B, A, P, D, V) :- form(C, B, j, A, P, D, V), last(C, j).
