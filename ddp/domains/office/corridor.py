@@ -25,8 +25,13 @@ class RegionLocalizer:
         self.polygon = [tuple(p) for p in polygon]
         self.margin_m = margin_m
         self.inside: bool | None = None  # unknown until the first pose
+        xs, ys = [p[0] for p in self.polygon], [p[1] for p in self.polygon]
+        self.box = (min(xs) + margin_m, min(ys) + margin_m, max(xs) - margin_m, max(ys) - margin_m)
 
     def _well_inside(self, x: float, y: float) -> bool:
+        x0, y0, x1, y1 = self.box
+        if not (x0 <= x <= x1 and y0 <= y <= y1):  # cheap: outside the shrunk bounding box
+            return False
         m = self.margin_m
         probes = ((x, y), (x + m, y), (x - m, y), (x, y + m), (x, y - m))
         return all(point_in_polygon(px, py, self.polygon) for px, py in probes)

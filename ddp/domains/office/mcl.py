@@ -36,6 +36,18 @@ import numpy as np
 from ddp.sim.raycast import wall_edges
 
 
+def _increment(
+    before: tuple[float, float, float], after: tuple[float, float, float]
+) -> tuple[float, float, float]:
+    """Forward, leftward (m) and turn (rad) from pose ``before`` to ``after``, in the frame
+    of ``before``."""
+    px, py, pa = before
+    ox, oy, oa = after
+    c, s = math.cos(pa), math.sin(pa)
+    dx, dy = ox - px, oy - py
+    return c * dx + s * dy, -s * dx + c * dy, math.atan2(math.sin(oa - pa), math.cos(oa - pa))
+
+
 class LikelihoodField:
     """Distance (m) from each grid cell to the nearest mapped surface, capped at ``cap_m``."""
 
@@ -132,34 +144,39 @@ class MonteCarloLocalizer:
         self.z_hit, self.z_rand = 1.0 - z_rand, z_rand
         self._odom: tuple[float, float, float] | None = None
         self._moved = (0.0, 0.0)  # distance, turn since the last sensor update
-        self.estimate = (x, y, a)
+        self.estimate = self._filtered = (x, y, a)  # the estimate at the last scan
         self.updates = 0
 
     def update(
         self, odom: Sequence[float], laser_m: np.ndarray | None
     ) -> tuple[float, float, float]:
-        """Move by the odometry increment; weigh and resample with a fresh scan (``None``:
-        no new scan this tick). The new estimate (x, y, theta), world frame."""
+        """The estimate (x, y, theta), world frame, for this tick's odometry pose.
+
+        With a fresh scan (``laser_m``), the particles move by the odometry increment
+        since the last scan and are weighed (once the robot moved 5 cm or turned 3°);
+        between scans the last estimate is carried on by the odometry increment alone,
+        so the filter costs nothing on the ticks without a scan.
+        """
         ox, oy, oa = float(odom[0]), float(odom[1]), float(odom[2])
         if self._odom is None:
             self._odom = (ox, oy, oa)
             return self.estimate
-        px, py, pa = self._odom
+        fwd, side, turn = _increment(self._odom, (ox, oy, oa))
+        if laser_m is None:  # carry the last estimate on by the odometry
+            ex, ey, ea = self._filtered
+            c, s = math.cos(ea), math.sin(ea)
+            return (ex + c * fwd - s * side, ey + s * fwd + c * side, ea + turn)
         self._odom = (ox, oy, oa)
-        c, s = math.cos(pa), math.sin(pa)
-        dx, dy = ox - px, oy - py
-        fwd, side = c * dx + s * dy, -s * dx + c * dy  # in the previous odometry frame
-        turn = math.atan2(math.sin(oa - pa), math.cos(oa - pa))
         dist = math.hypot(fwd, side)
         if dist > 1e-9 or abs(turn) > 1e-9:
             self._move(fwd, side, turn, dist)
             d, t = self._moved
             self._moved = (d + dist, t + abs(turn))
-        if laser_m is not None and (self._moved[0] > 0.05 or self._moved[1] > 0.05):
+        if self._moved[0] > 0.05 or self._moved[1] > 0.05:
             self._sense(np.asarray(laser_m, dtype=float)[self.beams])
             self._moved = (0.0, 0.0)
         w = self.w
-        self.estimate = (
+        self._filtered = self.estimate = (
             float(w @ self.x),
             float(w @ self.y),
             math.atan2(float(w @ np.sin(self.a)), float(w @ np.cos(self.a))),
