@@ -6,11 +6,15 @@ Each filter keeps its own state and is updated once a tick with ``update(x)``:
 - :class:`SeenWithin` — true if the condition held at some tick of the last ``hold_s``;
 - :class:`HeldFor` — true once the condition has held without a break for ``min_s``;
 - :class:`Counter` — counts rising edges of a condition;
-- :class:`Latch` — set by one condition, reset by another.
+- :class:`Latch` — set by one condition, reset by another;
+- :class:`Progress` — how far a position got over a time window, and the path it took
+  (non-markovian: "no progress" tells a robot pressed into a corner or circling).
 """
 
 from __future__ import annotations
 
+import math
+from collections import deque
 from dataclasses import dataclass, field
 
 
@@ -81,3 +85,36 @@ class Latch:
         elif set_:
             self.value = True
         return self.value
+
+
+class Progress:
+    """Net displacement and path length of a 2-D position over the last ``window_s``,
+    from samples every ``sample_s`` (cheap: one sample in a ring most ticks, none).
+
+    >>> p = Progress(window_s=2.0, sample_s=0.5, dt_s=0.5)
+    >>> for k in range(6):
+    ...     full = p.update(0.2 * k, 0.0)
+    >>> full, round(p.displacement_m, 2), round(p.path_m, 2)
+    (True, 0.8, 0.8)
+    """
+
+    def __init__(self, window_s: float, sample_s: float = 0.5, dt_s: float = 1.0 / 40.0) -> None:
+        self.every = max(1, round(sample_s / dt_s))
+        self.samples: deque[tuple[float, float]] = deque(maxlen=round(window_s / sample_s) + 1)
+        self.steps: deque[float] = deque(maxlen=round(window_s / sample_s))
+        self.tick = 0
+        self.displacement_m = 0.0
+        self.path_m = 0.0
+
+    def update(self, x: float, y: float) -> bool:
+        """Feed this tick's position; True once the window is full (the values mean it)."""
+        if self.tick % self.every == 0:
+            if self.samples:
+                px, py = self.samples[-1]
+                self.steps.append(math.hypot(x - px, y - py))
+            self.samples.append((x, y))
+            x0, y0 = self.samples[0]
+            self.displacement_m = math.hypot(x - x0, y - y0)
+            self.path_m = sum(self.steps)
+        self.tick += 1
+        return len(self.samples) == self.samples.maxlen

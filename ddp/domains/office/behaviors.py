@@ -20,6 +20,11 @@ def _clip(x: float, lim: float) -> float:
     return lim if x > lim else -lim if x < -lim else x
 
 
+def _clearly(a: float) -> float:
+    """0 up to an activation of one half, then rising to 1: a clearly active behavior."""
+    return 2.0 * a - 1.0 if a > 0.5 else 0.0
+
+
 # -- HLBs ----------------------------------------------------------------------------------
 class CloseToDoor(HighLevelBehavior):
     """Evidence for a door wide enough to pass, near the robot."""
@@ -53,7 +58,10 @@ class InCorridor(HighLevelBehavior):
 
 
 class TimeOut(HighLevelBehavior):
-    """Rises when the robot has not moved for a while (e.g. blocked in a door)."""
+    """Rises when the robot makes no progress: pressed into a corner, blocked in a door,
+    or circling (the percept ``stuck``, from the odometry's progress over a window). When
+    clearly active it ends the door approach (CloseToDoor, TurnToDoor, GoThruDoor) and
+    the wall following, and AvoidColl backs the robot out, turning away."""
 
     initial = 0.02
     k_on = 2.0
@@ -135,12 +143,13 @@ class _FollowWall(LowLevelBehavior):
             * (1.0 - a["TurnToDoor"])
             * (1.0 - a["GoThruDoor"])
             * (1.0 - a[self.other])
+            * (1.0 - _clearly(a["TimeOut"]))
         )
 
     def off_force(self, p: P, a: A) -> float:
         _, free = self._seen_free(p)
         return self.k_off * free + self.k_inhibit * (
-            a["TurnToDoor"] + a["GoThruDoor"] + a[self.other]
+            a["TurnToDoor"] + a["GoThruDoor"] + a[self.other] + _clearly(a["TimeOut"])
         )
 
     def target(self, p: P, a: A) -> tuple[float, float]:
@@ -159,31 +168,43 @@ class _FollowWall(LowLevelBehavior):
 
 
 class FollowLeftWall(_FollowWall):
-    reads = ("TurnToDoor", "GoThruDoor", "FollowRightWall")
+    reads = ("TurnToDoor", "GoThruDoor", "FollowRightWall", "TimeOut")
     side = 1.0
     other = "FollowRightWall"
 
 
 class FollowRightWall(_FollowWall):
-    reads = ("TurnToDoor", "GoThruDoor", "FollowLeftWall")
+    reads = ("TurnToDoor", "GoThruDoor", "FollowLeftWall", "TimeOut")
     side = -1.0
     other = "FollowLeftWall"
     k_on = 2.0
 
 
 class AvoidColl(LowLevelBehavior):
-    """Active when there is an obstacle in front of the robot: steer away, slow down."""
+    """Active when there is an obstacle in front of the robot: steer away, slow down; with
+    TimeOut clearly active, get out of where the robot is stuck: turn on the spot to the
+    most open direction, then drive there (back off first when bumping)."""
 
+    reads = ("TimeOut",)
     k_on = 8.0
     k_off = 3.0
+    k_escape = 6.0
+    escape_speed = -0.12
 
     def on_force(self, p: P, a: A) -> float:
-        return self.k_on * (1.0 if p.danger else 0.0)
+        return self.k_on * (1.0 if p.danger else 0.0) + self.k_escape * _clearly(a["TimeOut"])
 
     def off_force(self, p: P, a: A) -> float:
+        if _clearly(a["TimeOut"]):
+            return 0.0
         return self.k_off * (0.0 if p.danger_recent else 1.0)
 
     def target(self, p: P, a: A) -> tuple[float, float]:
+        if _clearly(a["TimeOut"]):
+            if p.bump_front:
+                return (p.open_dir, self.escape_speed)
+            facing = abs(p.open_dir) < 0.35
+            return (p.open_dir, 0.2 if facing and p.front_m > 0.5 else 0.0)
         if p.bump_front:
             return (p.avoid_dir, -0.08)
         speed = 0.25 * min(1.0, max(0.0, (p.front_m - 0.12) / 0.4))

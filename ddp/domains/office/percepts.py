@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ddp.runtime.filters import HeldFor, Latch, SeenWithin, Smooth
+from ddp.runtime.filters import HeldFor, Latch, Progress, SeenWithin, Smooth
 from ddp.sim.robot import RobotSpec
 from ddp.sim.world import Readings, wrap_angle
 
@@ -39,8 +39,11 @@ class OfficeParams:
     corridor_max_width_m: float = 2.8
     wander_tau_s: float = 1.0
     wander_sigma: float = 0.6
-    stuck_speed_m_s: float = 0.02
-    stuck_s: float = 6.0
+    stuck_window_s: float = 8.0  # no progress: moved less than stuck_m over this window
+    stuck_m: float = 0.25
+    circling_window_s: float = 40.0  # circling: a long path that got nowhere
+    circling_m: float = 1.0
+    circling_path_m: float = 5.0
 
 
 def _slice(mask: np.ndarray) -> slice:
@@ -79,6 +82,7 @@ class OfficePercepts:
         "danger_recent",
         "front_m",
         "avoid_dir",
+        "open_dir",
         "bump_front",
         "bump_back",
         "corridor",
@@ -129,6 +133,7 @@ class OfficePerception:
         self._rep_cos = self.cos * front * (q.repulse_gain / q.repulse_m)
         self._rep_sin = self.sin * front * (q.repulse_gain / q.repulse_m)
         self._normals = np.zeros(0)
+        self._open_kernel = np.ones(9) / 9.0
         self._scan: tuple | None = None
         p = self.p = OfficePercepts()
         p.ir_range = self.spec.ir_range_m
@@ -141,7 +146,8 @@ class OfficePerception:
         self._corridor = Smooth(0.5, dt_s)
         self._aligned = HeldFor(0.2, dt_s)
         self._abeam = Latch()
-        self._stuck = HeldFor(self.params.stuck_s, dt_s)
+        self._progress = Progress(self.params.stuck_window_s, 0.5, dt_s)
+        self._circling = Progress(self.params.circling_window_s, 1.0, dt_s)
         self._near = Smooth(0.2, dt_s)
         self._passed = SeenWithin(self.params.door_passed_hold_s, dt_s)
         self.door: TrackedDoor | None = None
@@ -173,12 +179,13 @@ class OfficePerception:
 
         if r.laser_fresh or self._scan is None:
             self._scan = self._laser_features(r.laser_m)
-        front, avoid_dir, corr, openings = self._scan
+        front, avoid_dir, corr, openings, open_dir = self._scan
         p.front_m = front
         danger = front < q.danger_ahead_m or p.bump_front
         p.danger = danger
         p.danger_recent = self._danger.update(danger)
         p.avoid_dir = avoid_dir
+        p.open_dir = open_dir
         p.corridor = self._corridor.update(1.0 if corr else 0.0)
         self._update_door(r, openings if r.laser_fresh else [])
         k = self.tick % 400
@@ -188,12 +195,18 @@ class OfficePerception:
             dt
         ) * float(self._normals[k])
         p.random_direction = max(-1.0, min(1.0, self._wander))
-        moving = abs(r.speed_m_s) > q.stuck_speed_m_s or abs(r.turn_rad_s) > 0.05
-        p.stuck = 1.0 if self._stuck.update(not moving) else 0.0
+        ox, oy = r.odometry[0], r.odometry[1]
+        pressed = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
+        c = self._circling
+        circling = (
+            c.update(ox, oy) and c.displacement_m < q.circling_m and c.path_m > q.circling_path_m
+        )
+        p.stuck = 1.0 if pressed or circling else 0.0
         return p
 
-    def _laser_features(self, rng_m: np.ndarray) -> tuple[float, float, bool, list[tuple]]:
-        """Free distance in the swept path, avoidance direction, corridor test, openings."""
+    def _laser_features(self, rng_m: np.ndarray) -> tuple[float, float, bool, list[tuple], float]:
+        """Free distance in the swept path, avoidance direction, corridor test, openings,
+        the most open direction."""
         q = self.params
         px = rng_m * self.cos  # laser frame
         py = rng_m * self.sin
@@ -209,7 +222,10 @@ class OfficePerception:
         ahead = float(rng_m[self.ahead].min())
         corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
         openings = self._detect(rng_m, px + self.spec.laser_x_m, py)
-        return front, max(-1.2, min(1.2, avoid)), corr, openings
+        # the most open direction: the widest stretch of far beams (9 beams, about 18°)
+        window = np.convolve(rng_m, self._open_kernel, mode="same")
+        open_dir = float(self.angles[int(np.argmax(window))])
+        return front, max(-1.2, min(1.2, avoid)), corr, openings, open_dir
 
     # -- doors -------------------------------------------------------------------------
     def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
