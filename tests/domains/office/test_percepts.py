@@ -55,3 +55,37 @@ def test_obstacle_ahead_is_a_danger_with_an_avoiding_direction():
     _, p = perceive_at(0.62, 1.45, ticks=4)  # the pillar at (0.45, 2.0), r 0.15, ahead-left
     assert p.danger and p.front_m < 0.45
     assert p.avoid_dir < 0  # steer right, away from the pillar and the wall
+
+
+def drive(commands, seconds):
+    """Real physics from the corridor's start: ``commands(t)`` -> Command; percepts per tick."""
+    world = World(ARENA, noise=Noise.ideal(), start=Start("probe", 1.1, 0.8, math.pi / 2))
+    perception = OfficePerception(spec=world.spec)
+    out = []
+    for k in range(round(seconds / world.dt_s)):
+        out.append(perception.update(world.sense()).stuck)
+        world.step(commands(k * world.dt_s))
+    return out
+
+
+def test_standing_still_is_no_progress_after_the_window():
+    stuck = drive(lambda t: Command(0.0, 0.0), 10.0)
+    assert not any(stuck[: 7 * 40])  # the 8 s window is not full yet
+    assert all(stuck[round(8.6 * 40) :])
+
+
+def test_turning_on_the_spot_is_no_progress_either():
+    stuck = drive(lambda t: Command(0.0, 1.0), 10.0)
+    assert all(stuck[round(8.6 * 40) :])
+
+
+def test_driving_along_the_corridor_is_progress():
+    stuck = drive(lambda t: Command(0.3, 0.0), 10.0)
+    assert not any(stuck)
+
+
+def test_circling_is_caught_by_the_long_window():
+    # a circle of radius 0.5 m at 0.3 m/s: 0.6 rad/s, about 10 s a lap; it gets nowhere
+    stuck = drive(lambda t: Command(0.3, 0.6), 45.0)
+    assert not any(stuck[: 39 * 40])  # each 8 s stretch moves more than 0.25 m
+    assert all(stuck[round(41 * 40) :])
