@@ -41,6 +41,8 @@ class OfficeParams:
     wander_sigma: float = 0.6
     stuck_window_s: float = 8.0  # no progress: moved less than stuck_m over this window
     stuck_m: float = 0.25
+    pressed_window_s: float = 2.5  # pressed: blocked ahead and moved less than pressed_m
+    pressed_m: float = 0.08
     circling_window_s: float = 40.0  # circling: a long path that got nowhere
     circling_m: float = 1.0
     circling_path_m: float = 5.0
@@ -83,6 +85,8 @@ class OfficePercepts:
         "front_m",
         "avoid_dir",
         "open_dir",
+        "left_lat_m",
+        "right_lat_m",
         "bump_front",
         "bump_back",
         "corridor",
@@ -147,6 +151,7 @@ class OfficePerception:
         self._aligned = HeldFor(0.2, dt_s)
         self._abeam = Latch()
         self._progress = Progress(self.params.stuck_window_s, 0.5, dt_s)
+        self._pressed = Progress(self.params.pressed_window_s, 0.25, dt_s)
         self._circling = Progress(self.params.circling_window_s, 1.0, dt_s)
         self._near = Smooth(0.2, dt_s)
         self._passed = SeenWithin(self.params.door_passed_hold_s, dt_s)
@@ -179,7 +184,9 @@ class OfficePerception:
 
         if r.laser_fresh or self._scan is None:
             self._scan = self._laser_features(r.laser_m)
-        front, avoid_dir, corr, openings, open_dir = self._scan
+        front, avoid_dir, corr, openings, open_dir, lat_l, lat_r = self._scan
+        p.left_lat_m = lat_l - self.spec.width_m / 2  # side to the nearest thing (laser)
+        p.right_lat_m = lat_r - self.spec.width_m / 2
         p.front_m = front
         danger = front < q.danger_ahead_m or p.bump_front
         p.danger = danger
@@ -196,17 +203,25 @@ class OfficePerception:
         ) * float(self._normals[k])
         p.random_direction = max(-1.0, min(1.0, self._wander))
         ox, oy = r.odometry[0], r.odometry[1]
-        pressed = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
+        still = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
+        blocked = p.bump_front or p.bump_back or front < 0.3
+        pressed = blocked and (
+            self._pressed.update(ox, oy) and self._pressed.displacement_m < q.pressed_m
+        )
+        if not blocked:
+            self._pressed.update(ox, oy)
         c = self._circling
         circling = (
             c.update(ox, oy) and c.displacement_m < q.circling_m and c.path_m > q.circling_path_m
         )
-        p.stuck = 1.0 if pressed or circling else 0.0
+        p.stuck = 1.0 if still or pressed or circling else 0.0
         return p
 
-    def _laser_features(self, rng_m: np.ndarray) -> tuple[float, float, bool, list[tuple], float]:
+    def _laser_features(
+        self, rng_m: np.ndarray
+    ) -> tuple[float, float, bool, list[tuple], float, float, float]:
         """Free distance in the swept path, avoidance direction, corridor test, openings,
-        the most open direction."""
+        the most open direction, the lateral distances to the left and to the right."""
         q = self.params
         px = rng_m * self.cos  # laser frame
         py = rng_m * self.sin
@@ -225,7 +240,7 @@ class OfficePerception:
         # the most open direction: the widest stretch of far beams (9 beams, about 18°)
         window = np.convolve(rng_m, self._open_kernel, mode="same")
         open_dir = float(self.angles[int(np.argmax(window))])
-        return front, max(-1.2, min(1.2, avoid)), corr, openings, open_dir
+        return front, max(-1.2, min(1.2, avoid)), corr, openings, open_dir, lat_l, lat_r
 
     # -- doors -------------------------------------------------------------------------
     def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
