@@ -7,7 +7,7 @@ configuration section is checked the same way: unknown keys, wrong types and mis
 keys are located errors naming the key.
 
 >>> doc = TomlDoc.parse('[robot]\\nspeed = "fast"\\n', "s.toml")
->>> from dataclasses import dataclass
+>>> from dataclasses import dataclass, field
 >>> @dataclass
 ... class Robot:
 ...     speed: float = 0.3
@@ -25,7 +25,7 @@ import tomllib
 import types
 import typing
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -125,6 +125,8 @@ class Table:
     doc: TomlDoc
     name: str
     data: Mapping[str, Any]
+    # keys whose value came from elsewhere than the file (e.g. ``--fault``): key -> source
+    sources: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def present(self) -> bool:
@@ -137,7 +139,10 @@ class Table:
         return loc.key(self.name, None, key)
 
     def error(self, key: str | None, message: str) -> InputError:
-        """An InputError at ``key`` (or at the table's header when ``key`` is None)."""
+        """An InputError at ``key`` (or at the table's header when ``key`` is None); a key
+        set on the command line is reported there (``--fault:1:1: ...``)."""
+        if key is not None and key in self.sources:
+            return InputError(self.sources[key], message)
         line, col = self.where(key)
         return InputError(self.doc.path, message, line, col)
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ddp.errors import DDPError
+
 _PREDICATE = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
 _OBJECT = re.compile(r"[A-Za-z][A-Za-z0-9_-]*\Z")
 _ATOM = re.compile(r"\s*([A-Za-z][A-Za-z0-9]*)\s*(?:\((.*)\))?\s*\Z")
@@ -34,6 +36,12 @@ def camel_to_asp(name: str) -> str:
     return camel_to_pddl(name).replace("-", "_")
 
 
+class AtomError(DDPError, ValueError):
+    """Text that is no ground atom (``InRoom(room b)``, ``inroom``): bad input."""
+
+    exit_code = 2
+
+
 @dataclass(frozen=True, order=True)
 class Atom:
     """A ground atom such as ``InRoom(roomb)``; ``args`` is empty for ``InCorridor``."""
@@ -43,12 +51,12 @@ class Atom:
 
     def __post_init__(self) -> None:
         if not _PREDICATE.match(self.predicate):
-            raise ValueError(
+            raise AtomError(
                 f"predicate {self.predicate!r} must be CamelCase (a capital, then letters/digits)"
             )
         for arg in self.args:
             if not _OBJECT.match(arg):
-                raise ValueError(f"object name {arg!r} in {self.predicate} is not an identifier")
+                raise AtomError(f"object name {arg!r} in {self.predicate} is not an identifier")
 
     @classmethod
     def parse(cls, text: str | Atom) -> Atom:
@@ -57,7 +65,7 @@ class Atom:
             return text
         match = _ATOM.match(text)
         if not match:
-            raise ValueError(f"not a ground atom: {text!r}")
+            raise AtomError(f"not a ground atom: {text!r}")
         name, inner = match.group(1), match.group(2)
         args = tuple(a.strip() for a in inner.split(",")) if inner and inner.strip() else ()
         return cls(name if name[0].isupper() else pddl_to_camel(name), args)
@@ -67,7 +75,7 @@ class Atom:
         """Read ``(in-room roomb)``."""
         words = text.strip().strip("()").split()
         if not words:
-            raise ValueError(f"not a PDDL atom: {text!r}")
+            raise AtomError(f"not a PDDL atom: {text!r}")
         return cls(pddl_to_camel(words[0]), tuple(words[1:]))
 
     def __str__(self) -> str:

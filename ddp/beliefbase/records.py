@@ -101,13 +101,6 @@ class Source:
         )
 
     @classmethod
-    def localization(cls, door: str, distance_m: float, pose: tuple[float, ...]) -> Source:
-        return cls(
-            "localization",
-            {"door": door, "distance_m": round(distance_m, 4), "pose": [round(v, 4) for v in pose]},
-        )
-
-    @classmethod
     def external(cls, who: str = "user") -> Source:
         return cls("external", {"by": who})
 
@@ -125,8 +118,9 @@ class Source:
             if d.get("gestalts"):
                 text += "; gestalts: " + "; ".join(d["gestalts"])
             return text
-        if self.kind == "localization":
-            return f"localization: {d.get('distance_m', '?')} m from door {d.get('door', '?')}"
+        if self.kind == "localization":  # the domain's details, whatever they are
+            where = ", ".join(f"{k} {v}" for k, v in d.items() if k != "pose")
+            return "localization" + (f": {where}" if where else "")
         if self.kind == "rule":
             return "derived by a rule from " + ", ".join(d.get("premises", []))
         if self.kind == "external":

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from ddp.beliefbase.atoms import AtomError
 from ddp.beliefbase.base import BeliefBase
 from ddp.beliefbase.query import QueryError, match_query, parse_line
 from ddp.beliefbase.records import Event, Source
@@ -77,7 +78,7 @@ class Shell:
             return self._run(parse_line(text))
         except QueryError as exc:
             self.last_error = exc
-        except ValueError as exc:  # e.g. an object name that is no identifier
+        except AtomError as exc:  # e.g. an object name that is no identifier
             self.last_error = QueryError(str(exc))
         self.errors += 1
         return f"error: {self.last_error}"

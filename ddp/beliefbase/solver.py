@@ -18,6 +18,7 @@ from pathlib import Path
 import clingo
 
 from ddp.beliefbase.atoms import Atom, pddl_to_camel
+from ddp.beliefbase.shown import Accepted, Displaced, Infer, Rejected, decode
 from ddp.errors import InputError
 
 GENERIC_RULES = "beliefs.lp"
@@ -165,17 +166,15 @@ class RuleSolver:
             return decision
         atom_of = self._atom_of
         for symbol in shown:
-            name, args = symbol.name, symbol.arguments
-            if name == "accepted":
-                decision.accepted = True
-            elif name == "rejected":
-                reason = args[2]
-                text = reason.string if reason.type == clingo.SymbolType.String else str(reason)
-                decision.reasons.append((atom_of(args[1]), text))
-            elif name == "displaced":
-                decision.displaced.append(atom_of(args[0]))
-            elif name == "infer":
-                decision.inferred[atom_of(args[0])] = _premises(args[1])
+            match decode(symbol):
+                case Accepted():
+                    decision.accepted = True
+                case Rejected(obstacle=obstacle, reason=reason):
+                    decision.reasons.append((atom_of(obstacle), reason))
+                case Displaced(atom=atom):
+                    decision.displaced.append(atom_of(atom))
+                case Infer(atom=atom, premises=premises):
+                    decision.inferred[atom_of(atom)] = _premises(premises)
         return decision
 
     def _atom_of(self, symbol: clingo.Symbol) -> Atom:

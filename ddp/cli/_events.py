@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from ddp.beliefbase.records import BeliefEvent
+from ddp.executive.executor import PlanEvent
+
 
 def describe_event(event: dict[str, Any]) -> str:
     """``  21.07 s  operator    go-in-rm(roomb, doorb)  (preconditions hold: ...)``."""
@@ -11,23 +14,27 @@ def describe_event(event: dict[str, Any]) -> str:
     time_s = float(event.get("time", 0.0)) + 1e-9  # 27.025 and 27.025000000000002 alike
     head = f"{time_s:8.2f} s  {kind:<16}"
     reason = event.get("reason")
-    if kind == "plan":
+    if kind == PlanEvent.PLAN:
         steps = " -> ".join(event.get("plan", [])) or "(no plan)"
         text = (
             f"{steps}  [{event.get('planner', '?')} {event.get('status', '')}, "
             f"{float(event.get('seconds', 0.0)):.2f} s]"
         )
-    elif kind in ("operator", "skip", "done"):
+    elif kind in (PlanEvent.OPERATOR, PlanEvent.SKIP, PlanEvent.DONE):
         text = str(event.get("operator", ""))
-        if kind == "done" and "seconds" in event:
+        if kind == PlanEvent.DONE and "seconds" in event:
             text += f" after {float(event['seconds']):.1f} s"
-    elif kind == "recognized":
+    elif kind == BeliefEvent.RECOGNIZED:
         text = f"{event.get('fact', '')}  (chronicle {event.get('chronicle', '?')})"
         reason = None
     elif "fact" in event:
         text = str(event["fact"])
         source = event.get("source")
-        if kind in ("asserted", "accepted") and isinstance(source, dict) and not reason:
+        if (
+            kind in (BeliefEvent.ASSERTED, BeliefEvent.ACCEPTED)
+            and isinstance(source, dict)
+            and not reason
+        ):
             reason = _source(source)
     else:
         text = str(event.get("message", ""))
@@ -36,10 +43,9 @@ def describe_event(event: dict[str, Any]) -> str:
 
 def _source(source: dict[str, Any]) -> str | None:
     kind = source.get("kind")
-    if kind == "localization" and "region" in source:
-        return f"localization: the pose estimate is in the {source['region']}"
-    if kind == "localization":
-        return f"localization, {source.get('distance_m', '?')} m from {source.get('door', '?')}"
+    if kind == "localization":  # the domain's details, as they come
+        where = ", ".join(f"{k} {v}" for k, v in source.items() if k not in ("kind", "pose"))
+        return "localization" + (f": {where}" if where else "")
     if kind == "rule":
         return "from " + ", ".join(source.get("premises", []))
     if kind == "chronicle":

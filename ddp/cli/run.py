@@ -54,8 +54,8 @@ def resolve_scenario(scenario: Path | None) -> Path:
     "deliveries",
     multiple=True,
     metavar="LETTER=ROOM",
-    help="Office errand (repeatable): a letter and its room, or LETTER=FROM->ROOM to pick "
-    "it up first; replaces the scenario's [errand].",
+    help="An errand for the scenario's domain (repeatable; the office: a letter and its "
+    "room, or LETTER=FROM->ROOM to pick it up first); replaces the scenario's errands.",
 )
 @click.option(
     "--out",
@@ -74,8 +74,9 @@ def resolve_scenario(scenario: Path | None) -> Path:
     "faults",
     multiple=True,
     metavar="NAME[=VALUE]",
-    help="Switch on a fault (repeatable): door_closed[=DOOR], door_blocked[=DOOR], "
-    "odometry_drift[=FACTOR], new_goal=ATOM@SECONDS, assert_fact=ATOM@SECONDS.",
+    help="Switch on one of the domain's faults (repeatable; the office: door_closed[=DOOR], "
+    "door_blocked[=DOOR], odometry_drift[=FACTOR], new_goal=ATOM@SECONDS, "
+    "assert_fact=ATOM@SECONDS).",
 )
 @click.option(
     "--no-deliberation", is_flag=True, help="Unplug the deliberative part: behaviors only."
@@ -126,32 +127,11 @@ def run(
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from ddp.cli._events import describe_event
-    from ddp.errors import InputError
-    from ddp.executive.executor import GoalStatus
     from ddp.runtime.loop import RunStatus
     from ddp.scenario import prepare
-    from ddp.scenario.config import load_scenario
+    from ddp.scenario.results import succeeded
 
     console = Console(stderr=True)
-    sc = load_scenario(resolve_scenario(scenario))
-    if arena is not None:
-        if not arena.exists():
-            raise InputError(arena, "no such arena file")
-        sc.arena_file = arena
-    if deliveries:
-        if "errand" not in sc.domain.sections:
-            raise InputError("--deliver", f"domain '{sc.domain.name}' has no errands")
-        sc.override("errand", "deliver", list(deliveries))
-    parse_fault = sc.domain.parse_fault
-    fault_values: dict[str, object] = {}
-    for text in faults:
-        if parse_fault is None:
-            raise InputError("--fault", "this scenario's domain has no faults")
-        try:
-            name, value = parse_fault(text)
-        except ValueError as exc:
-            raise InputError("--fault", str(exc)) from None
-        fault_values[name] = value
 
     def on_event(event: dict) -> None:
         if as_json:
@@ -159,17 +139,18 @@ def run(
         elif not quiet:
             click.echo(describe_event(event))
 
-    skip = ("deliberation", "faults") if no_deliberation else ()
     parts = prepare(
-        sc,
+        resolve_scenario(scenario),
         seed=seed,
         out=out,
-        faults=fault_values,
-        on_event=on_event,
-        skip_sections=skip,
+        arena=arena,
         start=start,
+        fault_texts=faults,
+        errands=deliveries,
+        unplug_deliberation=no_deliberation,
+        on_event=on_event,
     )
-    run_dir = parts.run_dir
+    sc, run_dir = parts.scenario, parts.run_dir
     secs = sc.seconds if seconds is None else seconds
     dt_s = parts.world.dt_s
     sessions: list[ShellSession] = []
@@ -221,7 +202,4 @@ def run(
         session().run(paused=False)
     if result.status == RunStatus.INTERRUPTED:
         return 130
-    summary = meta["summary"]
-    if summary.get("false_claims"):
-        return 1  # the robot believes it did what ground truth says it did not
-    return 0 if summary.get("goal_status") in (None, GoalStatus.REACHED) else 1
+    return 0 if succeeded(meta["summary"]) else 1

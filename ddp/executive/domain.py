@@ -64,6 +64,12 @@ class Domain:
     # (scenario, arena, start pose name) -> PDDL problem text, for a [deliberation] that
     # names no problem (the office: from the floor plan and the [errand])
     generate_problem: Callable[[Any, Any, str], str] | None = None
+    # the section ``faults=`` / ``--fault`` set keys of
+    fault_section: str = "faults"
+    # (scenario, ["letter1=roomb", ...]): errands from the command line (``--deliver``)
+    apply_errands: Callable[[Any, list[str]], None] | None = None
+    # sections that only make sense with the deliberation (left out without it)
+    needs_deliberation: frozenset[str] = frozenset()
 
     def behavior_names(self) -> list[str]:
         return [b.name for b in self.behaviors()]

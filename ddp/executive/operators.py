@@ -16,9 +16,17 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ddp.beliefbase.atoms import Atom
+from ddp.errors import DDPError
 
 if TYPE_CHECKING:
     import unified_planning.model as up_model
+
+
+class OperatorError(DDPError, ValueError):
+    """A plan step the executor cannot turn into belief-base atoms (not STRIPS-like: a
+    conditional effect, a disjunctive precondition, ...): the domain is beyond it."""
+
+    exit_code = 2
 
 
 @dataclass(frozen=True)
@@ -58,7 +66,7 @@ def parse_action(text: str) -> tuple[str, tuple[str, ...]]:
     """``(go-in-rm roomb doorb)`` → ``("go-in-rm", ("roomb", "doorb"))``."""
     words = text.strip().strip("()").split()
     if not words:
-        raise ValueError(f"not a PDDL action: {text!r}")
+        raise OperatorError(f"not a PDDL action: {text!r}")
     return words[0].lower(), tuple(words[1:])
 
 
@@ -68,7 +76,7 @@ def ground(problem: up_model.Problem, text: str) -> GroundOperator:
     action = problem.action(schema)
     params = [p.name for p in action.parameters]
     if len(params) != len(args):
-        raise ValueError(f"{text}: {schema} takes {len(params)} arguments")
+        raise OperatorError(f"{text}: {schema} takes {len(params)} arguments")
     binding = dict(zip(params, args, strict=True))
     pos: set[Atom] = set()
     neg: set[Atom] = set()
@@ -79,12 +87,12 @@ def ground(problem: up_model.Problem, text: str) -> GroundOperator:
     for effect in action.effects:
         if effect.is_forall():  # (forall (?o) (when (p ?o) (not (p ?o)))): delete every p
             if effect.value.is_true():
-                raise ValueError(f"{text}: only deleting forall effects are supported")
+                raise OperatorError(f"{text}: only deleting forall effects are supported")
             for extra in _forall_bindings(problem, effect.forall):
                 delete.add(_atom(effect.fluent, {**binding, **extra}))
             continue
         if effect.is_conditional():
-            raise ValueError(f"{text}: conditional effects are not supported")
+            raise OperatorError(f"{text}: conditional effects are not supported")
         atom = _atom(effect.fluent, binding)
         (add if effect.value.is_true() else delete).add(atom)
     delete -= add  # PDDL: an add wins over a delete of the same atom
@@ -139,4 +147,4 @@ def _literals(node: Any, binding: dict[str, str], pos: set[Atom], neg: set[Atom]
     elif node.is_fluent_exp():
         pos.add(_atom(node, binding))
     elif not node.is_true():
-        raise ValueError(f"unsupported precondition {node} (STRIPS literals only)")
+        raise OperatorError(f"unsupported precondition {node} (STRIPS literals only)")

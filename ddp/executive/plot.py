@@ -10,7 +10,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any, NamedTuple
 
-ENDS = {"done", "replan", "goal_reached", "goal_unreachable"}
+from ddp.executive.executor import PlanEvent
+
+ENDS = {PlanEvent.DONE, PlanEvent.REPLAN, PlanEvent.GOAL_REACHED, PlanEvent.GOAL_UNREACHABLE}
 COLORS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860")
 
 
@@ -26,13 +28,13 @@ def operator_spans(events: Iterable[dict[str, Any]], end_s: float) -> list[Span]
     current: tuple[float, str] | None = None
     for event in events:
         kind, t = event.get("event"), float(event.get("time", 0.0))
-        closes = kind == "operator" or kind in ENDS
-        if kind == "skip" and current is not None:
+        closes = kind == PlanEvent.OPERATOR or kind in ENDS
+        if kind == PlanEvent.SKIP and current is not None:
             closes = event.get("operator") == current[1]
         if current is not None and closes:
             spans.append(Span(current[0], t, current[1]))
             current = None
-        if kind == "operator":
+        if kind == PlanEvent.OPERATOR:
             current = (t, str(event.get("operator", "?")))
     if current is not None:
         spans.append(Span(current[0], end_s, current[1]))

@@ -13,8 +13,9 @@ SystemExit("Error: ...")``, and its ``__main__`` exits with 31 for a PDDL ``Pars
 and 20 for a ``MemoryError``. ``translate`` turns those into the exit code FD's driver
 would report, and a failed translation becomes a search command that prints the message
 and exits with that code, so unified-planning reports the failure like the driver's
-(``INTERNAL_ERROR``, ``MEMOUT``), not as "no plan". Any other exception from the
-translator propagates (``ddp.planning.planners`` makes it an ``error`` result).
+(``INTERNAL_ERROR``, ``MEMOUT``), not as "no plan". Any other exception of the
+translator (FD's code) is what would kill it as a subprocess: a critical translator
+error, reported the same way.
 """
 
 from __future__ import annotations
@@ -72,6 +73,10 @@ def translate(domain: str, problem: str, sas_file: str) -> tuple[int, str]:
         return TRANSLATE_OUT_OF_MEMORY, "the translator ran out of memory"
     except SystemExit as exc:  # the translator's sys.exit / raise SystemExit("Error: ...")
         return _exit_code(exc)
+    except Exception as exc:  # noqa: BLE001 - the translator is FD's code, not ours:
+        # as a subprocess it would die with a traceback, which FD's driver reports as a
+        # critical translator error; in-process it is the same planner failure
+        return TRANSLATE_CRITICAL_ERROR, f"{type(exc).__name__}: {exc}"
     return 0, ""
 
 

@@ -20,6 +20,7 @@ import contextlib
 import io
 import multiprocessing
 import os
+import subprocess
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -272,10 +273,14 @@ def _status(result: Any) -> tuple[PlanStatus, str]:
 
 
 def _solve(engine: Any, problem: up_model.Problem, timeout_s: float | None) -> tuple:
+    from unified_planning.exceptions import UPException
+
     try:
         with contextlib.redirect_stdout(io.StringIO()):  # no planner chatter on stdout
             result = engine.solve(problem, timeout=timeout_s)
-    except Exception as exc:  # the engine boundary: a planner failure is a result, not a crash
+    except (UPException, OSError, subprocess.SubprocessError) as exc:
+        # what an engine raises when it fails (its own errors, a planner process that
+        # cannot run): a result, not a crash; anything else is a bug and propagates
         return PlanStatus.ERROR, None, f"planner failed: {type(exc).__name__}: {exc}"
     status, message = _status(result)
     return status, result.plan, message

@@ -53,6 +53,7 @@ class LoopState:
     truth: Truth | None = None
     readings: Readings | None = None
     stop_reason: str | None = None
+    interrupted: bool = False  # Ctrl-C or SIGTERM (not a hook's request)
     on_event: Callable[[dict], None] | None = None
     # the robot's own pose estimate, if a hook keeps one (recorded beside the truth)
     pose_estimate: tuple[float, float, float] | None = None
@@ -113,9 +114,10 @@ def _graceful_interrupts(state: LoopState) -> Iterator[None]:
         return
 
     def stop(signum: int, frame: Any) -> None:
-        if state.stop_reason == INTERRUPTED and signum == signal.SIGINT:
+        if state.interrupted and signum == signal.SIGINT:
             raise KeyboardInterrupt
-        state.stop_reason = INTERRUPTED
+        state.interrupted = True
+        state.stop_reason = state.stop_reason or INTERRUPTED
 
     old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -217,16 +219,13 @@ class ClosedLoop:
                     timings["recording"] += t5 - t4
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
-                if st.stop_reason is not None:
-                    status = (
-                        RunStatus.INTERRUPTED
-                        if st.stop_reason == INTERRUPTED
-                        else RunStatus.STOPPED
-                    )
+                if st.interrupted or st.stop_reason is not None:
+                    status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
                     break
         except KeyboardInterrupt:
             status = RunStatus.INTERRUPTED
-            st.stop_reason = st.stop_reason or "interrupted"
+            st.interrupted = True
+            st.stop_reason = st.stop_reason or INTERRUPTED
         finally:
             for hook in self.hooks:
                 finish = getattr(hook, "on_finish", None)

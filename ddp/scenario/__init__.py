@@ -15,12 +15,14 @@ run.recognized("InRoom"), run.first_time_in("rooma")
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from ddp.errors import InputError
 from ddp.scenario.assembly import Parts, build, check_scenario, deliberation_config
 from ddp.scenario.config import Scenario, load_scenario
-from ddp.scenario.results import ScenarioRun, default_run_dir, write_run_json
+from ddp.scenario.results import ScenarioRun, default_run_dir, succeeded, write_run_json
 
 __all__ = [
     "Parts",
@@ -33,6 +35,7 @@ __all__ = [
     "load_scenario",
     "prepare",
     "run_scenario",
+    "succeeded",
     "write_run_json",
 ]
 
@@ -42,20 +45,48 @@ def prepare(
     seed: int | None = None,
     out: str | Path | None = None,
     faults: dict[str, Any] | None = None,
+    arena: str | Path | None = None,
+    fault_texts: Sequence[str] = (),
+    errands: Sequence[str] = (),
+    unplug_deliberation: bool = False,
     **overrides: Any,
 ) -> Parts:
     """Load a scenario (unless given one) and assemble its closed loop, ready to ``run``.
 
     ``seed`` defaults to the scenario's; ``out`` to ``runs/<name>-seed<N>/``; ``faults``
-    (``{"door_closed": "doorb"}``) are added to the scenario's ``[faults]``. Other
-    overrides go to :func:`build`: ``noise``, ``start``, ``hooks``, ``recognize``,
-    ``record``, ``clock``, ``on_event``, ``skip_sections``.
+    (``{"door_closed": "doorb"}``) are added to the domain's fault section, and so are
+    ``fault_texts`` as written on the command line (``door_closed=doorb``); ``arena``
+    replaces the scenario's floor plan; ``errands`` go to the domain (the office:
+    ``letter1=roomb``); ``unplug_deliberation`` leaves out the deliberation and the
+    domain's sections that need it. Other overrides go to :func:`build`: ``noise``,
+    ``start``, ``hooks``, ``recognize``, ``record``, ``clock``, ``on_event``,
+    ``skip_sections``.
     """
     scenario = path if isinstance(path, Scenario) else load_scenario(path)
+    domain = scenario.domain
+    if arena is not None:
+        if not Path(arena).is_file():
+            raise InputError(arena, "no such arena file")
+        scenario.arena_file = Path(arena)
+    for name, value in (faults or {}).items():
+        scenario.override(domain.fault_section, name, value)
+    for text in fault_texts:
+        if domain.parse_fault is None:
+            raise InputError("--fault", f"domain '{domain.name}' has no faults")
+        try:
+            name, value = domain.parse_fault(text)
+        except ValueError as exc:
+            raise InputError("--fault", str(exc)) from None
+        scenario.override(domain.fault_section, name, value, source="--fault")
+    if errands:
+        if domain.apply_errands is None:
+            raise InputError("--deliver", f"domain '{domain.name}' has no errands")
+        domain.apply_errands(scenario, list(errands))
+    if unplug_deliberation:
+        skip = {"deliberation", *domain.needs_deliberation}
+        overrides["skip_sections"] = (*overrides.get("skip_sections", ()), *skip)
     seed_ = scenario.seed if seed is None else seed
     run_dir = Path(out) if out is not None else default_run_dir(scenario, seed_)
-    for name, value in (faults or {}).items():
-        scenario.override("faults", name, value)
     return build(scenario, seed_, run_dir, **overrides)
 
 

@@ -99,6 +99,7 @@ class Scenario:
     chronicles: list[Path]
     warnings: list[str] = field(default_factory=list)
     overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
+    override_sources: dict[str, dict[str, str]] = field(default_factory=dict)
 
     @property
     def folder(self) -> Path:
@@ -112,7 +113,9 @@ class Scenario:
         """A section of the file, with ``overrides`` (e.g. ``--fault``) merged in."""
         table = self.doc.table(name)
         extra = self.overrides.get(name)
-        return Table(table.doc, name, {**table.data, **extra}) if extra else table
+        if not extra:
+            return table
+        return Table(table.doc, name, {**table.data, **extra}, self.override_sources.get(name, {}))
 
     def section(self, name: str) -> dict[str, Any] | None:
         """A section's data (with overrides), or None when the scenario has none."""
@@ -120,9 +123,12 @@ class Scenario:
             return None
         return dict(self.table(name).data)
 
-    def override(self, section: str, key: str, value: Any) -> None:
-        """Set ``[section] key = value`` for this run only (``--fault``, ``faults=``)."""
+    def override(self, section: str, key: str, value: Any, source: str | None = None) -> None:
+        """Set ``[section] key = value`` for this run only (``--fault``, ``faults=``);
+        errors about it name ``source`` (e.g. ``"--fault"``) when given."""
         self.overrides.setdefault(section, {})[key] = value
+        if source is not None:
+            self.override_sources.setdefault(section, {})[key] = source
 
     def key_location(self, section: str, key: str | None = None) -> tuple[int, int]:
         return self.doc.table(section).where(key)

@@ -9,7 +9,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ddp.beliefbase.records import BeliefEvent
 from ddp.errors import InputError
+from ddp.executive.executor import GoalStatus
 from ddp.runtime.loop import LoopResult, RunStatus
 
 if TYPE_CHECKING:
@@ -141,7 +143,7 @@ class ScenarioRun:
         return best * dt
 
     def recognized(self, fact: str | None = None) -> list[dict]:
-        rows = self.facts.filter(self.facts["event"] == "recognized").to_dicts()
+        rows = self.facts.filter(self.facts["event"] == BeliefEvent.RECOGNIZED).to_dicts()
         return [
             r for r in rows if fact is None or r["fact"] == fact or r["fact"].startswith(fact + "(")
         ]
@@ -150,6 +152,14 @@ class ScenarioRun:
         """Activations and truth of the tick nearest to ``t``."""
         i = min(max(round(t / float(self.activations["time"][1])), 0), self.activations.height - 1)
         return {**self.activations.row(i, named=True), **self.truth.row(i, named=True)}
+
+
+def succeeded(summary: dict[str, Any]) -> bool:
+    """A run's outcome by its run.json summary: the goal (if any) reached, and nothing
+    claimed that ground truth says did not happen (a hook's ``false_claims``)."""
+    if summary.get("false_claims"):
+        return False
+    return summary.get("goal_status") in (None, GoalStatus.REACHED)
 
 
 def write_run_json(parts: Parts, result: LoopResult) -> dict:
@@ -161,7 +171,7 @@ def write_run_json(parts: Parts, result: LoopResult) -> dict:
         "ticks": result.ticks,
         "time_s": result.time_s,
         "stop_reason": result.stop_reason,
-        "recognized": [e.get("fact") for e in facts if e.get("event") == "recognized"],
+        "recognized": [e.get("fact") for e in facts if e.get("event") == BeliefEvent.RECOGNIZED],
         "final_region": parts.world.truth().region,
         "warnings": parts.warnings,
     }

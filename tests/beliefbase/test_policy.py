@@ -35,7 +35,9 @@ def test_first_in_room_ends_in_corridor(office):
 
 
 def test_at_a_door_implies_close_to_its_room(office):
-    events = office.assert_external("At(doorb)", 3.0, Source.localization("doorb", 0.4, (1, 2)))
+    events = office.assert_external(
+        "At(doorb)", 3.0, Source("localization", {"door": "doorb", "distance_m": 0.4})
+    )
     assert kinds(events) == [("asserted", "At(doorb)"), ("accepted", "CloseTo(roomb)")]
     assert events[1].source.kind == "rule"
     assert events[1].source.detail["premises"] == ["At(doorb)", "DoorOf(doorb, roomb)"]

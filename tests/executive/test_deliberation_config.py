@@ -82,7 +82,7 @@ def test_unknown_fault_is_reported_at_its_line(tmp_path) -> None:
     from ddp.sim.robot import Noise
 
     folder = mission_copy(tmp_path, extra="\n[faults]\nmeteor = true\n")
-    with pytest.raises(InputError, match="unknown fault 'meteor'") as err:
+    with pytest.raises(InputError, match=r"unknown key 'meteor' in \[faults\]") as err:
         edit_world(load_scenario(folder), load_arena(folder / "arena.toml"), Noise())
     assert err.value.line == line_of(folder, "meteor")
 
@@ -98,3 +98,33 @@ def test_cli_fault_syntax() -> None:
     )
     with pytest.raises(ValueError, match="unknown fault"):
         parse_cli_fault("meteor")
+
+
+@pytest.mark.parametrize(
+    ("fault", "message"),
+    [
+        ('new_goal = "bad goal!@3"', "not a ground atom"),
+        ('new_goal = "Delivered(letter2)@soon"', "is not a time in seconds"),
+        ('assert_fact = { at = -1, fact = "Delivered(letter1)" }', "the time must be >= 0 s"),
+        ("odometry_drift = -2.0", "odometry_drift must be a factor >= 0"),
+    ],
+)
+def test_bad_timed_faults_are_found_before_the_run(tmp_path, fault, message) -> None:
+    from ddp.sim.arena import load_arena
+    from ddp.sim.robot import Noise
+
+    folder = mission_copy(tmp_path, extra=f"\n[faults]\n{fault}\n")
+    with pytest.raises(InputError, match=message) as err:
+        edit_world(load_scenario(folder), load_arena(folder / "arena.toml"), Noise())
+    assert err.value.line == line_of(folder, fault.split(" ")[0])
+
+
+def test_a_fault_from_the_command_line_is_reported_there(tmp_path) -> None:
+    from ddp.sim.arena import load_arena
+    from ddp.sim.robot import Noise
+
+    scenario = load_scenario(mission_copy(tmp_path))
+    scenario.override("faults", "door_closed", "doorzz", source="--fault")
+    with pytest.raises(InputError) as err:
+        edit_world(scenario, load_arena(scenario.arena_file), Noise())
+    assert str(err.value).startswith("--fault:1:1: door_closed: no such door 'doorzz'")

@@ -219,4 +219,4 @@ def test_a_translator_crash_is_an_error_naming_it(monkeypatch):
     monkeypatch.setattr(fd_translator, "main", raising(RuntimeError("bug in translator")))
     result = plan(*UNSOLVABLE, planner="fast-downward-inprocess")
     assert result.status is PlanStatus.ERROR
-    assert result.message == "planner failed: RuntimeError: bug in translator"
+    assert "RuntimeError: bug in translator" in result.message

@@ -11,7 +11,7 @@ from ddp.domains.office.mcl import LikelihoodField, MonteCarloLocalizer
 from ddp.domains.office.percepts import OfficePerception
 from ddp.executive.domain import Domain, Section
 from ddp.executive.localization import Setting
-from ddp.tomlfile import Table
+from ddp.tomlfile import Table, load_dataclass
 
 # simulated seconds an operator of each schema may run before the executor gives up on it
 OPERATOR_TIMEOUTS_S = {"go-to-door": 90.0, "go-in-rm": 45.0, "leave-rm": 60.0}
@@ -36,40 +36,41 @@ class LocalizationOptions:
     room_margin_m: float | None = 0.8  # InRoom(r) from the estimate this deep in r (mcl only)
 
 
+@dataclass
+class _Keys:
+    """The office's keys as written, read by the one loader (types, unknown keys)."""
+
+    at_door_m: tuple[float, float] = (0.6, 0.9)
+    corridor_margin_m: float | bool = 0.3
+    pose: str = "mcl"
+    room_margin_m: float | bool = 0.8
+
+
 def parse_localization(table: Table) -> LocalizationOptions:
-    data = table.data
-    radius = data.get("at_door_m", [0.6, 0.9])
-    if not (
-        isinstance(radius, list)
-        and len(radius) == 2
-        and all(isinstance(r, int | float) and not isinstance(r, bool) for r in radius)
-        and 0 < radius[0] <= radius[1]
-    ):
+    """The office's keys of ``[deliberation]``, checked (located errors)."""
+    others = frozenset(table.data) - LOCALIZATION_KEYS  # the deliberation's own keys
+    keys = load_dataclass(_Keys, table, skip=others)
+    enter, leave = keys.at_door_m
+    if not 0 < enter <= leave:
         raise table.error(
             "at_door_m", "'at_door_m' must be [enter, leave] radii, 0 < enter <= leave"
         )
-    margin = data.get("corridor_margin_m", 0.3)
-    if margin is not False and (
-        isinstance(margin, bool) or not isinstance(margin, int | float) or margin < 0
-    ):
-        raise table.error("corridor_margin_m", "'corridor_margin_m' must be >= 0 (m) or false")
-    pose = data.get("pose", "mcl")
-    if pose not in POSE_SOURCES:
+    for name in ("corridor_margin_m", "room_margin_m"):
+        value = getattr(keys, name)
+        if value is True or (value is not False and value < 0):
+            raise table.error(name, f"'{name}' must be >= 0 (m) or false")
+    if keys.pose not in POSE_SOURCES:
         raise table.error("pose", f"'pose' must be one of {', '.join(map(repr, POSE_SOURCES))}")
-    room = data.get("room_margin_m", 0.8)
-    if room is not False and (
-        isinstance(room, bool) or not isinstance(room, int | float) or room < 0
-    ):
-        raise table.error("room_margin_m", "'room_margin_m' must be >= 0 (m) or false")
     return LocalizationOptions(
-        (float(radius[0]), float(radius[1])),
-        None if margin is False else float(margin),
-        pose,
-        None if room is False else float(room),
+        (enter, leave),
+        None if keys.corridor_margin_m is False else float(keys.corridor_margin_m),
+        keys.pose,
+        None if keys.room_margin_m is False else float(keys.room_margin_m),
     )
 
 
 POSE_SOURCES = ("mcl", "odometry")
+LOCALIZATION_KEYS = frozenset({"at_door_m", "corridor_margin_m", "pose", "room_margin_m"})
 
 
 def localization(setting: Setting, options: LocalizationOptions | None) -> OfficeLocalization:
@@ -108,7 +109,7 @@ DOMAIN = Domain(
     behaviors=office_behaviors,
     perception=OfficePerception,
     localization=localization,
-    localization_keys=frozenset({"at_door_m", "corridor_margin_m", "pose", "room_margin_m"}),
+    localization_keys=LOCALIZATION_KEYS,
     parse_localization=parse_localization,
     operator_timeouts_s=OPERATOR_TIMEOUTS_S,
     sections={
@@ -117,4 +118,6 @@ DOMAIN = Domain(
     },
     parse_fault=faults.parse_cli_fault,
     generate_problem=errand.generate_problem,
+    apply_errands=errand.apply_errands,
+    needs_deliberation=frozenset({"faults", "errand"}),
 )

@@ -93,6 +93,11 @@ def floor_problem(arena: Any, errand: list[Delivery], table: Table) -> OfficePro
     )
 
 
+def apply_errands(scenario: Any, texts: list[str]) -> None:
+    """``--deliver letter1=roomb ...``: replaces the scenario's ``[errand] deliver``."""
+    scenario.override("errand", "deliver", texts, source="--deliver")
+
+
 def generate_problem(scenario: Any, arena: Any, start: str) -> str:
     """PDDL text for the scenario's ``[errand]`` on ``arena`` (the robot at ``start``)."""
     table = scenario.table("errand")

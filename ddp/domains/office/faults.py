@@ -17,32 +17,39 @@ and facts are a loop hook (``hooks_from_scenario``) talking to the deliberation 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
-from ddp.beliefbase.atoms import Atom
+from ddp.beliefbase.atoms import Atom, AtomError
 from ddp.beliefbase.records import Source
-from ddp.errors import InputError
 from ddp.executive.deliberation import Deliberation
 from ddp.planning import goal_atoms, initial_atoms, read_problem
 from ddp.sim.arena import Obstacle
+from ddp.tomlfile import Table, load_dataclass
 
 FAULTS = ("door_closed", "door_blocked", "odometry_drift", "new_goal", "assert_fact")
 DEFAULT_DRIFT = 3.0
 BOX_RADIUS_M = 0.3
 
 
-def _fail(scenario: Any, key: str | None, message: str) -> InputError:
-    line, col = scenario.key_location("faults", key)
-    return InputError(scenario.path, message, line, col)
+@dataclass
+class FaultsSection:
+    """The ``[faults]`` keys as written (see the module docstring)."""
+
+    door_closed: bool | str | list[str] = False
+    door_blocked: bool | str | list[str] = False
+    odometry_drift: bool | float = False
+    new_goal: bool | str | dict[str, Any] = False
+    assert_fact: bool | str | dict[str, Any] = False
 
 
-def faults_of(scenario: Any) -> dict[str, Any]:
-    data = scenario.section("faults") or {}
-    for key in data:
-        if key not in FAULTS:
-            raise _fail(scenario, key, f"unknown fault '{key}' (known: {', '.join(FAULTS)})")
-    return data
+def faults_of(scenario: Any) -> tuple[FaultsSection, Table]:
+    """The ``[faults]`` section read and checked (with command-line faults merged in)."""
+    table = scenario.table("faults")
+    section = load_dataclass(FaultsSection, table)
+    for key in ("new_goal", "assert_fact"):
+        _timed(section, table, key)  # checked now, not when the time comes
+    return section, table
 
 
 def parse_cli_fault(text: str) -> tuple[str, Any]:
@@ -81,18 +88,16 @@ def goal_doors(scenario: Any) -> list[str]:
 
 def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
     """Apply the faults that change the arena or the robot before the world is built."""
-    data = faults_of(scenario)
+    data, table = faults_of(scenario)
     for key in ("door_closed", "door_blocked"):
-        if key not in data or data[key] is False:
+        value = getattr(data, key)
+        if value is False:
             continue
-        value = data[key]
         names = goal_doors(scenario) if value is True else [str(v) for v in _listed(value)]
         known = {d.name for d in arena.doors}
         if not names or any(n not in known for n in names):
-            raise _fail(
-                scenario,
-                key,
-                f"{key}: no such door {data[key]!r} (doors: {', '.join(sorted(known))})",
+            raise table.error(
+                key, f"{key}: no such door {value!r} (doors: {', '.join(sorted(known))})"
             )
         doors, obstacles = [], list(arena.obstacles)
         for door in arena.doors:
@@ -103,10 +108,10 @@ def edit_world(scenario: Any, arena: Any, noise: Any) -> tuple[Any, Any]:
                 obstacles.append(Obstacle((x, y), BOX_RADIUS_M, f"box-in-{door.name}"))
             doors.append(door)
         arena = replace(arena, doors=tuple(doors), obstacles=tuple(obstacles))
-    if data.get("odometry_drift") not in (None, False):
-        factor = DEFAULT_DRIFT if data["odometry_drift"] is True else data["odometry_drift"]
-        if not isinstance(factor, int | float) or not math.isfinite(factor) or factor < 0:
-            raise _fail(scenario, "odometry_drift", "odometry_drift must be a factor >= 0")
+    if data.odometry_drift is not False:
+        factor = DEFAULT_DRIFT if data.odometry_drift is True else data.odometry_drift
+        if factor < 0:
+            raise table.error("odometry_drift", "odometry_drift must be a factor >= 0")
         noise = replace(
             noise,
             odom_dist_frac=noise.odom_dist_frac * factor,
@@ -123,19 +128,33 @@ def _listed(value: Any) -> list[Any]:
     return [v.strip() for v in str(value).split(",") if v.strip()]
 
 
-def _timed(scenario: Any, key: str, field: str) -> tuple[float, str] | None:
-    value = faults_of(scenario).get(key)
-    if value in (None, False):
+def _timed(section: FaultsSection, table: Table, key: str) -> tuple[float, Atom] | None:
+    """``"ATOM@SECONDS"`` or ``{ at = S, goal|fact = "ATOM" }``, checked."""
+    value = getattr(section, key)
+    field_name = "goal" if key == "new_goal" else "fact"
+    if value is False:
         return None
+    at: Any
+    what: Any
     if isinstance(value, str) and "@" in value:
         what, _, at = value.rpartition("@")
-        try:
-            return float(at), what.strip()
-        except ValueError:
-            pass
-    if isinstance(value, dict) and field in value:
-        return float(value.get("at", 0.0)), str(value[field])
-    raise _fail(scenario, key, f'{key} must be "ATOM@SECONDS" or {{ at = S, {field} = "ATOM" }}')
+    elif isinstance(value, dict) and field_name in value:
+        what, at = value[field_name], value.get("at", 0.0)
+    else:
+        raise table.error(
+            key, f'{key} must be "ATOM@SECONDS" or {{ at = S, {field_name} = "ATOM" }}'
+        )
+    try:
+        seconds = float(at)
+    except (TypeError, ValueError):
+        raise table.error(key, f"{key}: {at!r} is not a time in seconds") from None
+    if not math.isfinite(seconds) or seconds < 0:
+        raise table.error(key, f"{key}: the time must be >= 0 s")
+    try:
+        atom = Atom.parse(str(what).strip())
+    except AtomError as exc:
+        raise table.error(key, f"{key}: {exc}") from None
+    return seconds, atom
 
 
 class TimedFaults:
@@ -144,8 +163,8 @@ class TimedFaults:
 
     def __init__(
         self,
-        new_goal: tuple[float, str] | None,
-        fact: tuple[float, str] | None,
+        new_goal: tuple[float, Atom] | None,
+        fact: tuple[float, Atom] | None,
         deliberation: Deliberation | None,
     ) -> None:
         self.new_goal = new_goal
@@ -174,8 +193,9 @@ class TimedFaults:
 
 def hooks_from_scenario(scenario: Any, loop: Any) -> list[Any]:
     """The ``[faults]`` hooks: timed goals and facts, told to the run's deliberation."""
-    new_goal = _timed(scenario, "new_goal", "goal")
-    fact = _timed(scenario, "assert_fact", "fact")
+    section, table = faults_of(scenario)
+    new_goal = _timed(section, table, "new_goal")
+    fact = _timed(section, table, "assert_fact")
     if not (new_goal or fact):
         return []
     deliberation = next((h for h in loop.hooks if isinstance(h, Deliberation)), None)

@@ -41,6 +41,16 @@ class Door:
         return cls(str(door.name), str(door.room), float(x), float(y))
 
 
+def door_source(door: str, distance_m: float, pose_world: Sequence[float]) -> Source:
+    """Where ``At(door)`` came from: the door, how far the estimate was, the estimate."""
+    detail = {
+        "door": door,
+        "distance_m": round(distance_m, 4),
+        "pose": [round(v, 4) for v in pose_world],
+    }
+    return Source("localization", detail)
+
+
 class Change(NamedTuple):
     """One door change: the robot came to a door (assert) or left it (retract)."""
 
@@ -141,7 +151,7 @@ class OfficeLocalization:
         out: list[BeliefChange] = []
         for change in self.doors.update(pose_world):
             if change.kind == ChangeKind.ASSERT:
-                source = Source.localization(change.door, change.distance_m, tuple(pose_world))
+                source = door_source(change.door, change.distance_m, pose_world)
                 out.append(BeliefChange(ChangeKind.ASSERT, change.atom, source))
             else:
                 reason = f"localization: {change.distance_m:.2f} m from door {change.door}"
