@@ -204,9 +204,10 @@ def _generate_problem(scenario: Scenario, arena: Any, start: str, run_dir: Path)
     make = scenario.domain.generate_problem
     if make is None:
         raise table.error(None, "[deliberation] needs 'problem' (this domain makes none)")
+    text = make(scenario, arena, start)  # bad input fails here, before anything is written
     run_dir.mkdir(parents=True, exist_ok=True)
     path = (run_dir / "problem.pddl").resolve()
-    path.write_text(make(scenario, arena, start), encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
     scenario.override(DELIBERATION, "problem", str(path))
 
 
