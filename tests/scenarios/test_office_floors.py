@@ -67,7 +67,7 @@ def test_the_exit_status_and_run_json_say_what_happened(runs):
         claimed = _delivered_by_facts(run_dir)
         assert {k for k, v in letters.items() if v["delivered"]} == set(claimed)
         assert summary["false_claims"] == []
-        for letter, entry in letters.items():
+        for entry in letters.values():
             assert entry["delivered"] or entry["why"]  # every miss has its reason
         assert rc == (0 if succeeded(summary) else 1)
         assert rc == (0 if len(claimed) == len(deliveries) else 1)
