@@ -128,6 +128,7 @@ def test_unknown_behavior_in_the_influence_matrix_exits_2_cleanly(tmp_path):
         [sys.executable, "-m", "ddp", "run", str(mission), "--seconds", "1", "--quiet"],
         capture_output=True,
         text=True,
+        cwd=tmp_path,  # runs/ of a default run directory lands here, not in the checkout
     )
     assert done.returncode == 2, done.stderr
     assert done.stderr.startswith(f"{bad}:{line}:1: ")
