@@ -75,14 +75,6 @@ class GoalStatus(StrEnum):
 
 FINAL_GOAL_STATUSES = frozenset({GoalStatus.REACHED, GoalStatus.UNREACHABLE})
 
-PLAN, OPERATOR, SKIP, DONE, REPLAN = (
-    PlanEvent.PLAN,
-    PlanEvent.OPERATOR,
-    PlanEvent.SKIP,
-    PlanEvent.DONE,
-    PlanEvent.REPLAN,
-)
-GOAL_REACHED, GOAL_UNREACHABLE = PlanEvent.GOAL_REACHED, PlanEvent.GOAL_UNREACHABLE
 
 DEFAULT_TIMEOUT_S = 30.0
 
@@ -254,7 +246,7 @@ class Executor:
             self.index = len(self.steps)
             self.status = GoalStatus.REACHED
             self.reason = "goal holds: " + ", ".join(map(str, self.goals))
-            self.log({"time": time_s, "event": GOAL_REACHED, "reason": self.reason})
+            self.log({"time": time_s, "event": PlanEvent.GOAL_REACHED, "reason": self.reason})
             return False
         if not self.steps:
             return self._replan(time_s, "initial plan", believed, first=True)
@@ -416,7 +408,7 @@ class Executor:
         self.log(
             {
                 "time": time_s,
-                "event": OPERATOR,
+                "event": PlanEvent.OPERATOR,
                 "operator": op.name,
                 "action": op.text,
                 "reason": f"preconditions hold: {holds}",
@@ -451,7 +443,7 @@ class Executor:
             self.log(
                 {
                     "time": time_s,
-                    "event": DONE,
+                    "event": PlanEvent.DONE,
                     "operator": op.name,
                     "reason": "effects hold: " + (", ".join(effects) or "none"),
                     "seconds": round(time_s - self.since_s, 6),
@@ -471,7 +463,14 @@ class Executor:
             if jump is not None
             else ("the goal holds")
         )
-        self.log({"time": time_s, "event": SKIP, "operator": op.name, "reason": f"{why}; {then}"})
+        self.log(
+            {
+                "time": time_s,
+                "event": PlanEvent.SKIP,
+                "operator": op.name,
+                "reason": f"{why}; {then}",
+            }
+        )
 
     def _timeout(self, op: GroundOperator, time_s: float) -> None:
         limit = self.config.timeout_for(op.schema)
@@ -501,7 +500,7 @@ class Executor:
         self._stop_operator(time_s, believed, finished=False)
         if not first:
             self.replans += 1
-            self.log({"time": time_s, "event": REPLAN, "reason": reason})
+            self.log({"time": time_s, "event": PlanEvent.REPLAN, "reason": reason})
             if self.replans > self.config.max_replans:
                 return self._unreachable(
                     time_s, f"gave up after {self.config.max_replans} replans ({reason})"
@@ -529,7 +528,7 @@ class Executor:
     def _log_plan(self, time_s: float, reason: str, result: Planned, goals: list[Atom]) -> None:
         event = {
             "time": time_s,
-            "event": PLAN,
+            "event": PlanEvent.PLAN,
             "reason": reason,
             "status": result.status,
             "plan": [s.name for s in result.steps],
@@ -546,7 +545,7 @@ class Executor:
         self.set_influence(None)
         self.status = GoalStatus.UNREACHABLE
         self.reason = reason
-        self.log({"time": time_s, "event": GOAL_UNREACHABLE, "reason": reason})
+        self.log({"time": time_s, "event": PlanEvent.GOAL_UNREACHABLE, "reason": reason})
         return False
 
     # -- for the shell and reports ---------------------------------------------------------

@@ -21,20 +21,6 @@ from ddp.sim.world import Pose, Truth
 
 __all__ = ["Recorder", "read_stream"]
 
-TRUTH_COLUMNS = (
-    "x",
-    "y",
-    "theta",
-    "region",
-    "contact",
-    "odom_x",
-    "odom_y",
-    "odom_theta",
-    "est_x",
-    "est_y",
-    "est_theta",
-)
-
 
 class _Stream:
     def __init__(self, path: Path, schema: pa.Schema) -> None:
