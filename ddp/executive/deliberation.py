@@ -17,6 +17,7 @@ corridor_margin_m = 0.3                # (parsed by the domain, see Domain.parse
 go-in-rm = 40.0
 [deliberation.on_failure]              # believed when an operator fails (time-out, ...)
 go-in-rm = ["Blocked(?d)"]
+# failure_tries = 2                    # tries on one failure belief before it is final
 ```
 
 Each tick, after the recognition hook (registered first) has pushed the tick's
@@ -75,6 +76,7 @@ class _Section:
     on_failure: dict[str, list[str] | str] = field(default_factory=dict)
     default_timeout_s: float = ExecutorConfig().default_timeout_s
     max_replans: int = ExecutorConfig().max_replans
+    failure_tries: int = ExecutorConfig().failure_tries
 
 
 @dataclass
@@ -141,7 +143,10 @@ class DeliberationConfig:
                 for k, v in raw.on_failure.items()
             },
             max_replans=raw.max_replans,
+            failure_tries=raw.failure_tries,
         )
+        if raw.failure_tries < 1:
+            raise table.error("failure_tries", "'failure_tries' must be at least 1")
         limit = raw.plan_timeout_s
         return cls(
             domain=path("domain", raw.domain),

@@ -13,7 +13,7 @@ DOMAIN = Domain(
     name="warehouse",
     behaviors=warehouse_behaviors,            # callable(**params) -> list of behaviors
     perception=WarehousePerception,           # callable(spec=, seed=, dt_s=) -> percepts
-    localization=lambda arena, options: ShelfLocalization(arena.rooms),
+    localization=lambda setting, options: ShelfLocalization(setting.floor_plan.rooms),
 )
 ```
 """

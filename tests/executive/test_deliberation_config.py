@@ -128,3 +128,18 @@ def test_a_fault_from_the_command_line_is_reported_there(tmp_path) -> None:
     with pytest.raises(InputError) as err:
         edit_world(scenario, load_arena(scenario.arena_file), Noise())
     assert str(err.value).startswith("--fault:1:1: door_closed: no such door 'doorzz'")
+
+
+def test_failure_tries_is_read_and_checked(tmp_path) -> None:
+    folder = mission_copy(
+        tmp_path,
+        replace=('planner = "fast-downward"', 'planner = "fast-downward"\nfailure_tries = 1'),
+    )
+    assert deliberation_config(load_scenario(folder)).executor.failure_tries == 1
+    folder = mission_copy(
+        tmp_path / "bad",
+        replace=('planner = "fast-downward"', 'planner = "fast-downward"\nfailure_tries = 0'),
+    )
+    with pytest.raises(InputError, match="at least 1") as err:
+        deliberation_config(load_scenario(folder))
+    assert err.value.line == line_of(folder, "failure_tries")

@@ -1,11 +1,13 @@
-"""Localization of the corridor: ``InCorridor`` when the pose estimate comes back into it.
+"""Localization of regions: ``InCorridor`` (or ``InRoom(room)``) when the pose estimate
+comes (back) well inside the corridor (or a room).
 
-A belief source like door localization, from the dead-reckoning pose (never ground
-truth): when the estimate moves from outside the corridor polygon to well inside it
-(every point within ``margin_m`` of the pose is inside), the robot is believed to be in
-the corridor again — which, by the belief base's rules, ends being in a room. Nothing is
-said when the estimate leaves the corridor: that the robot is in a room is for the
-chronicles to recognize.
+A belief source like door localization, from the pose estimate (never ground truth):
+when the estimate moves from outside a region's polygon to well inside it (every point
+within ``margin_m`` of the pose is inside), the robot is believed to be there again —
+which, by the belief base's rules, ends being anywhere else. Nothing is said when the
+estimate leaves a region. Rooms are watched only with a corrected estimate (Monte Carlo
+localization) and a deep margin, so that the chronicles recognize an entry first and the
+estimate catches a room entered by mistake.
 """
 
 from __future__ import annotations

@@ -148,7 +148,9 @@ def floor_toml(spec: FloorSpec) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        description="Print an office floor (arena TOML): a corridor with rooms on both sides."
+    )
     ap.add_argument("--left", type=int, default=3)
     ap.add_argument("--right", type=int, default=3)
     ap.add_argument("--corridor", type=float, default=2.2, help="width in m")
@@ -157,7 +159,11 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args(argv)
     spec = FloorSpec(a.left, a.right, a.corridor, tuple(a.door), a.pillars, seed=a.seed)
-    print(floor_toml(spec), end="")
+    try:
+        text = floor_toml(spec)
+    except ValueError as exc:
+        ap.error(str(exc))  # usage and the reason on stderr, exit 2
+    print(text, end="")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """The office's localization, a belief source: ``At(door)`` and ``InCorridor`` from the
 robot's pose estimate.
 
-The pose is the dead-reckoning estimate (never ground truth). The robot is at a door when
+The pose is the robot's estimate (Monte Carlo localization on the laser, or dead
+reckoning; never ground truth). The robot is at a door when
 it comes within ``enter_radius_m`` of the door's centre and stops being there beyond
 ``exit_radius_m`` (hysteresis, so that noise at the border does not make the fact
 flicker). When the estimate comes back well inside the corridor, ``InCorridor`` is
