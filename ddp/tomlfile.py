@@ -171,8 +171,7 @@ def _convert(tp: Any, value: Any, table: Table, key: str) -> Any:
     """``value`` as type ``tp``, or a located InputError naming ``key``."""
     origin = typing.get_origin(tp)
     args = typing.get_args(tp)
-    if origin in (typing.Union, types.UnionType):
-        errors = []
+    if origin in (typing.Union, types.UnionType):  # the first option the value fits
         for option in args:
             if option is type(None):
                 if value is None:
@@ -180,8 +179,8 @@ def _convert(tp: Any, value: Any, table: Table, key: str) -> Any:
                 continue
             try:
                 return _convert(option, value, table, key)
-            except InputError as exc:
-                errors.append(exc)
+            except InputError:
+                continue
         names = " or ".join(_type_name(a) for a in args if a is not type(None))
         raise table.error(key, f"'{key}' must be {names}")
     if tp is Any:
