@@ -37,10 +37,9 @@ def check_influence(path: Path) -> str:
     """An influence matrix: cells, range [-40, 40], the default domain's behaviors (and
     the actions of a domain.pddl next to it)."""
     from ddp.runtime.influence import check_file
-    from ddp.scenario.config import DEFAULT_DOMAIN, load_domain
-    from ddp.tomlfile import TomlDoc
+    from ddp.scenario.config import default_domain
 
-    domain = load_domain(DEFAULT_DOMAIN, TomlDoc.parse("", None).table("scenario"))
+    domain = default_domain()
     return check_file(path, behaviors=domain.behavior_names())
 
 

@@ -24,7 +24,7 @@ from ddp.runtime.events import EventLog
 from ddp.runtime.loop import ClosedLoop, LoopResult
 from ddp.runtime.recognition_hook import RecognitionHook
 from ddp.runtime.recorder import Recorder
-from ddp.scenario.config import Scenario
+from ddp.scenario.config import Scenario, import_named
 from ddp.sim.arena import load_arena
 from ddp.sim.robot import Noise
 from ddp.sim.world import World
@@ -45,12 +45,7 @@ def _import(scenario: Scenario, spec: str, key: str, attr_key: str | None = None
         module = importlib.util.module_from_spec(mod_spec)
         mod_spec.loader.exec_module(module)
     else:
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name is None or not module_name.startswith(exc.name):
-                raise  # the module exists but imports something missing: a bug, not input
-            raise table.error(key, f"cannot import '{module_name}': {exc}") from None
+        module = import_named(module_name, table, key)
     if not attr:
         return module
     if not hasattr(module, attr):

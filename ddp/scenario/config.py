@@ -134,14 +134,25 @@ class Scenario:
         return self.doc.table(section).where(key)
 
 
-def load_domain(module_name: str, where: Table) -> Domain:
-    """The ``DOMAIN`` of a domain package, or a located error."""
+def import_named(module_name: str, where: Table, key: str, what: str = "") -> Any:
+    """Import a module a scenario names; a missing one is a located error at ``key``.
+    A module that exists but imports something missing is a bug and propagates."""
     try:
-        module = importlib.import_module(module_name)
+        return importlib.import_module(module_name)
     except ModuleNotFoundError as exc:
         if exc.name is None or not module_name.startswith(exc.name):
             raise
-        raise where.error("domain", f"cannot import domain '{module_name}': {exc}") from None
+        raise where.error(key, f"cannot import {what}'{module_name}': {exc}") from None
+
+
+def default_domain() -> Domain:
+    """The domain of scenarios that name none (the office)."""
+    return importlib.import_module(DEFAULT_DOMAIN).DOMAIN
+
+
+def load_domain(module_name: str, where: Table) -> Domain:
+    """The ``DOMAIN`` of a domain package, or a located error."""
+    module = import_named(module_name, where, "domain", "domain ")
     domain = getattr(module, "DOMAIN", None)
     if not isinstance(domain, Domain):
         raise where.error(

@@ -205,11 +205,8 @@ class OfficePerception:
         ox, oy = r.odometry[0], r.odometry[1]
         still = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
         blocked = p.bump_front or p.bump_back or front < 0.3
-        pressed = blocked and (
-            self._pressed.update(ox, oy) and self._pressed.displacement_m < q.pressed_m
-        )
-        if not blocked:
-            self._pressed.update(ox, oy)
+        full = self._pressed.update(ox, oy)
+        pressed = blocked and full and self._pressed.displacement_m < q.pressed_m
         c = self._circling
         circling = (
             c.update(ox, oy) and c.displacement_m < q.circling_m and c.path_m > q.circling_path_m
