@@ -2,6 +2,7 @@
 
     python benchmarks/office_floors.py [--floors 4] [--errands 3] [--seeds 3]
         [--first-floor 100] [--letters 2 3] [--workers 2] [--seconds 600]
+        [--verbose] [--keep DIR] [--only FLOOR:SEED]
 
 Floors come from ``ddp.domains.office.floors`` with seeds from ``--first-floor`` on (the
 behaviors were tuned on floors 0-9, so the default 100+ are floors never tuned on):
@@ -10,9 +11,12 @@ errand carries 2 or 3 letters to distinct rooms. A delivery counts only when, by
 truth, the robot was in the destination room when the belief base first held
 ``Delivered(letter)``; a false claim is a delivery believed anywhere else. Also printed:
 the pose error of the robot's estimate (p50, p95, max over all ticks), InRoom recall
-(true visits of at least 1.5 s with an ``InRoom(room)`` recognized during the visit),
-precision (recognitions made while the robot was in the named room) and latency (entry to
-recognition), and wall time.
+(true visits of at least 1.5 s with an ``InRoom(room)`` during the visit), precision
+(InRoom(room) taken on while the robot was in that room) and latency (entry to
+recognition), and wall time. InRoom is counted twice: as believed (the belief base took
+it on, from a chronicle or from localization: what the robot knows) and as recognized by
+the chronicles alone (entries through the door approach; an entry by mistake, e.g.
+pushed in by an obstacle, has no door approach to recognize).
 """
 
 from __future__ import annotations
@@ -74,14 +78,18 @@ def make_cases(args: argparse.Namespace) -> list[Case]:
     return cases
 
 
-def run_case(case: Case, seconds: float) -> dict:
+def run_case(case: Case, seconds: float, keep: Path | None = None) -> dict:
     import polars as pl
 
     from ddp.domains.office.floors import FloorSpec, floor_toml
     from ddp.scenario import load_scenario, prepare
 
-    with tempfile.TemporaryDirectory() as tmp:
-        floor = Path(tmp) / "floor.toml"
+    with tempfile.TemporaryDirectory() as scratch:
+        tmp = Path(scratch)
+        if keep is not None:  # keep the run (floor, logs, pictures) for a closer look
+            tmp = keep / f"floor{case.floor_seed}-seed{case.seed}"
+            tmp.mkdir(parents=True, exist_ok=True)
+        floor = tmp / "floor.toml"
         spec = FloorSpec(
             case.left, case.right, case.corridor_m, pillars=case.pillars, seed=case.floor_seed
         )
@@ -90,7 +98,7 @@ def run_case(case: Case, seconds: float) -> dict:
         scenario.arena_file = floor
         scenario.override("errand", "deliver", list(case.deliveries))
         t0 = time.perf_counter()
-        parts = prepare(scenario, seed=case.seed, out=Path(tmp) / "run")
+        parts = prepare(scenario, seed=case.seed, out=tmp / "run")
         result, meta = parts.run(seconds)
         wall = time.perf_counter() - t0
         truth = pl.read_parquet(parts.run_dir / "truth.parquet")
@@ -114,7 +122,9 @@ def run_case(case: Case, seconds: float) -> dict:
 
 
 def inroom(truth, facts: list[dict]) -> dict:
-    """InRoom recognitions against the true region (see the module docstring)."""
+    """InRoom against the true region (see the module docstring): ``chronicle`` counts the
+    chronicles' recognitions, ``belief`` every ``InRoom`` the belief base took on (from a
+    chronicle or from localization)."""
     t = truth["time"].to_numpy()
     region = truth["region"].to_numpy()
     dt = float(t[1] - t[0])
@@ -126,25 +136,24 @@ def inroom(truth, facts: list[dict]) -> dict:
         for a, b in zip(starts, ends, strict=True)
         if region[a] != "corridor" and (b - a) * dt >= MIN_VISIT_S
     ]
-    recs = [
-        (e["fact"][len("InRoom(") : -1], e["time"])
-        for e in facts
-        if e["event"] == "recognized" and e["fact"].startswith("InRoom(")
-    ]
-    correct = sum(1 for room, at in recs if region[min(int(round(at / dt)), len(t) - 1)] == room)
-    found, latency = 0, []
-    for room, t0, t1 in visits:
-        hits = [at for r, at in recs if r == room and t0 <= at <= t1 + dt]
-        if hits:
-            found += 1
-            latency.append(hits[0] - t0)
-    return {
-        "visits": len(visits),
-        "found": found,
-        "recs": len(recs),
-        "correct": correct,
-        "latency": latency,
-    }
+    out: dict = {"visits": len(visits)}
+    events = {"chronicle": ("recognized",), "belief": ("accepted", "asserted")}
+    for kind, names in events.items():
+        recs = [
+            (e["fact"][len("InRoom(") : -1], e["time"])
+            for e in facts
+            if e["event"] in names and e["fact"].startswith("InRoom(")
+        ]
+        at = [region[min(int(round(x / dt)), len(t) - 1)] for _, x in recs]
+        correct = sum(1 for (room, _), there in zip(recs, at, strict=True) if there == room)
+        found, latency = 0, []
+        for room, t0, t1 in visits:
+            hits = [x for r, x in recs if r == room and t0 <= x <= t1 + dt]
+            if hits:
+                found += 1
+                latency.append(hits[0] - t0)
+        out[kind] = {"found": found, "recs": len(recs), "correct": correct, "latency": latency}
+    return out
 
 
 def main() -> None:
@@ -159,11 +168,17 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=600.0)
     ap.add_argument("--verbose", action="store_true", help="one line per run")
+    ap.add_argument("--keep", type=Path, help="keep every run under this directory")
+    ap.add_argument("--only", help="run only FLOOR:SEED (e.g. 3:100), with --keep to inspect it")
     args = ap.parse_args()
     cases = make_cases(args)
+    if args.only:
+        floor, seed = (int(v) for v in args.only.split(":"))
+        cases = [c for c in cases if (c.floor_seed, c.seed) == (floor, seed)]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(run_case, cases, [args.seconds] * len(cases)))
+        n = len(cases)
+        rows = list(pool.map(run_case, cases, [args.seconds] * n, [args.keep] * n))
     wall = time.perf_counter() - t0
     letters = sum(r["letters"] for r in rows)
     delivered = sum(r["delivered"] for r in rows)
@@ -171,10 +186,6 @@ def main() -> None:
     false = sum(r["false_claims"] for r in rows)
     err = np.concatenate([r["pose_err"] for r in rows])
     visits = sum(r["visits"] for r in rows)
-    found = sum(r["found"] for r in rows)
-    recs = sum(r["recs"] for r in rows)
-    correct = sum(r["correct"] for r in rows)
-    lat = np.array([x for r in rows for x in r["latency"]])
     sim = sum(r["sim_s"] for r in rows)
     run_wall = sum(r["wall_s"] for r in rows)
     if args.verbose:
@@ -197,12 +208,16 @@ def main() -> None:
         f"  pose error (m):       p50 {np.percentile(err, 50):.2f}, p95 {np.percentile(err, 95):.2f}, "
         f"max {err.max():.2f}"
     )
-    print(
-        f"  InRoom recall:        {found}/{visits} ({found / visits if visits else float('nan'):.1%}); "
-        f"precision {correct}/{recs} ({correct / recs if recs else float('nan'):.1%})"
-    )
-    if len(lat):
-        print(f"  InRoom latency (s):   mean {lat.mean():.2f}, max {lat.max():.2f}")
+    for kind, label in (("belief", "InRoom believed"), ("chronicle", "InRoom by chronicle")):
+        found = sum(r[kind]["found"] for r in rows)
+        recs = sum(r[kind]["recs"] for r in rows)
+        correct = sum(r[kind]["correct"] for r in rows)
+        lat = np.array([x for r in rows for x in r[kind]["latency"]])
+        print(
+            f"  {label + ':':22s}recall {found}/{visits} ({found / visits if visits else float('nan'):.1%}), "
+            f"precision {correct}/{recs} ({correct / recs if recs else float('nan'):.1%})"
+            + (f", latency mean {lat.mean():.2f} s, max {lat.max():.2f} s" if len(lat) else "")
+        )
     print(f"  closed loop:          {sim / run_wall:.0f}x real time ({sim:.0f} s simulated)")
 
 

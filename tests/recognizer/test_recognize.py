@@ -117,8 +117,10 @@ def test_parameterized_inroom_offline_and_online(log):
     facts = [
         FactInterval("DoorOf", ("doora", "rooma"), 0, None),
         FactInterval("DoorOf", ("doorb", "roomb"), 0, None),
-        FactInterval("At", ("doorb",), 100, 200),
-        FactInterval("At", ("doora",), 230, 250),
+        # at the door across the corridor while GoThruDoor rose (tick 246), at doora when
+        # it fell (the recognition point, 276): the door passed is the one held at the end
+        FactInterval("At", ("doorb",), 100, 260),
+        FactInterval("At", ("doora",), 260, 300),
     ]
     occs = recognize(log, chron, facts)
     assert [(o.fact_atom(), o.tick, o.fact_tick) for o in occs] == [("InRoom(rooma)", 276, 246)]

@@ -25,6 +25,12 @@ def _clearly(a: float) -> float:
     return 2.0 * a - 1.0 if a > 0.5 else 0.0
 
 
+# How hard a clearly active TimeOut switches off the door approach and the wall following
+# (1/s): well above any operator's influence (at most 5 in the office matrix), so that an
+# operator biasing a behavior cannot keep it pushing the robot where it is stuck.
+K_TIMEOUT = 30.0
+
+
 # -- HLBs ----------------------------------------------------------------------------------
 class CloseToDoor(HighLevelBehavior):
     """Evidence for a door wide enough to pass, near the robot."""
@@ -87,10 +93,13 @@ class TurnToDoor(LowLevelBehavior):
             return 0.0
         # only a clearly active CloseToDoor (above one half) lets TurnToDoor in
         close = max(0.0, 2.0 * a["CloseToDoor"] - 1.0)
-        return self.k_on * close * (0.0 if p.door_aligned else 1.0)
+        free = 1.0 - _clearly(a["TimeOut"])
+        return self.k_on * close * free * (0.0 if p.door_aligned else 1.0)
 
     def off_force(self, p: P, a: A) -> float:
-        return self.k_off * (a["GoThruDoor"] + (1.0 - a["CloseToDoor"]) + a["TimeOut"])
+        return self.k_off * (
+            a["GoThruDoor"] + (1.0 - a["CloseToDoor"]) + a["TimeOut"]
+        ) + K_TIMEOUT * _clearly(a["TimeOut"])
 
     def target(self, p: P, a: A) -> tuple[float, float]:
         if not p.door_known:
@@ -111,10 +120,12 @@ class GoThruDoor(LowLevelBehavior):
             return 0.0
         self_hold = a[self.name] * a["CloseToDoor"]
         start = a["TurnToDoor"] if p.door_aligned else 0.0
-        return self.k_on * max(start, self_hold)
+        return self.k_on * max(start, self_hold) * (1.0 - _clearly(a["TimeOut"]))
 
     def off_force(self, p: P, a: A) -> float:
-        return self.k_off * (p.door_passed + 3.0 * a["TimeOut"])
+        return self.k_off * (p.door_passed + 3.0 * a["TimeOut"]) + K_TIMEOUT * _clearly(
+            a["TimeOut"]
+        )
 
     def target(self, p: P, a: A) -> tuple[float, float]:
         if not p.door_known:
@@ -148,8 +159,10 @@ class _FollowWall(LowLevelBehavior):
 
     def off_force(self, p: P, a: A) -> float:
         _, free = self._seen_free(p)
-        return self.k_off * free + self.k_inhibit * (
-            a["TurnToDoor"] + a["GoThruDoor"] + a[self.other] + _clearly(a["TimeOut"])
+        return (
+            self.k_off * free
+            + self.k_inhibit * (a["TurnToDoor"] + a["GoThruDoor"] + a[self.other])
+            + K_TIMEOUT * _clearly(a["TimeOut"])
         )
 
     def target(self, p: P, a: A) -> tuple[float, float]:
@@ -182,8 +195,10 @@ class FollowRightWall(_FollowWall):
 
 class AvoidColl(LowLevelBehavior):
     """Active when there is an obstacle in front of the robot: steer away, slow down; with
-    TimeOut clearly active, get out of where the robot is stuck: turn on the spot to the
-    most open direction, then drive there (back off first when bumping)."""
+    TimeOut clearly active, get out of where the robot is stuck: turn to the direction
+    where a swath as wide as the robot is free the longest (``open_dir``), backing off
+    while something is right ahead (it may keep the robot from turning), then drive
+    there."""
 
     reads = ("TimeOut",)
     k_on = 8.0
@@ -203,8 +218,10 @@ class AvoidColl(LowLevelBehavior):
         if _clearly(a["TimeOut"]):
             if p.bump_front:
                 return (p.open_dir, self.escape_speed)
-            facing = abs(p.open_dir) < 0.35
-            return (p.open_dir, 0.2 if facing and p.front_m > 0.5 else 0.0)
+            if abs(p.open_dir) < 0.35 and p.open_free_m > 0.3:
+                return (p.open_dir, 0.2)
+            close = p.front_m < 0.25 and not p.bump_back
+            return (p.open_dir, self.escape_speed / 2 if close else 0.0)
         if p.bump_front:
             return (p.avoid_dir, -0.08)
         speed = 0.25 * min(1.0, max(0.0, (p.front_m - 0.12) / 0.4))

@@ -26,14 +26,14 @@ class LocalizationOptions:
     corridor again (``None``, written ``false``: off); ``pose``: where the pose estimate
     comes from, ``"mcl"`` (Monte Carlo localization on the laser against the floor plan,
     the default) or ``"odometry"`` (dead reckoning alone); ``room_margin_m``: with
-    ``mcl``, ``InRoom(room)`` when the estimate is this far inside a room (``false``: off),
-    so that a room entered by mistake is noticed.
+    ``mcl``, ``InRoom(room)`` when the estimate is inside a room and this far from its
+    doors (``false``: off), so that a room entered by mistake is noticed.
     """
 
     at_door_m: tuple[float, float] = (0.6, 0.9)
     corridor_margin_m: float | None = 0.3
     pose: str = "mcl"  # "mcl": Monte Carlo localization on the laser; "odometry": dead reckoning
-    room_margin_m: float | None = 0.8  # InRoom(r) from the estimate this deep in r (mcl only)
+    room_margin_m: float | None = 0.5  # InRoom(r): estimate in r, this far past its doors (mcl)
 
 
 @dataclass
@@ -43,7 +43,7 @@ class _Keys:
     at_door_m: tuple[float, float] = (0.6, 0.9)
     corridor_margin_m: float | bool = 0.3
     pose: str = "mcl"
-    room_margin_m: float | bool = 0.8
+    room_margin_m: float | bool = 0.5
 
 
 def parse_localization(table: Table) -> LocalizationOptions:
@@ -101,6 +101,7 @@ def localization(setting: Setting, options: LocalizationOptions | None) -> Offic
         mcl,
         rooms,
         options.room_margin_m or 0.0,
+        {r.name: [d.jambs for d in plan.doors if d.room == r.name] for r in plan.rooms},
     )
 
 

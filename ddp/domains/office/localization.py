@@ -13,7 +13,7 @@ plan, never the simulator's state; :class:`OfficeLocalization` is the office dom
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -21,7 +21,7 @@ import numpy as np
 
 from ddp.beliefbase.atoms import Atom
 from ddp.beliefbase.records import Source
-from ddp.domains.office.corridor import RegionLocalizer
+from ddp.domains.office.corridor import RegionLocalizer, Segment
 from ddp.domains.office.mcl import MonteCarloLocalizer
 from ddp.executive.localization import BeliefChange, ChangeKind
 
@@ -125,7 +125,8 @@ class OfficeLocalization:
         corridor_margin_m: float | None = 0.3,
         mcl: MonteCarloLocalizer | None = None,
         rooms: Sequence[tuple[str, Sequence[tuple[float, float]]]] = (),
-        room_margin_m: float = 0.8,
+        room_margin_m: float = 0.5,
+        room_doors: Mapping[str, Sequence[Segment]] | None = None,
     ) -> None:
         self.doors = DoorLocalizer(doors, *at_door_m)
         self.corridor = (
@@ -136,7 +137,11 @@ class OfficeLocalization:
         self.mcl = mcl
         # rooms the estimate is well inside of: InRoom(room) (where the robot really is,
         # e.g. in a room it entered by mistake); only given with a corrected estimate
-        self.rooms = [(name, RegionLocalizer(poly, room_margin_m)) for name, poly in rooms]
+        # past the room's doors by ``room_margin_m`` (given ``room_doors``: name -> jambs)
+        doors_of = room_doors or {}
+        self.rooms = [
+            (name, RegionLocalizer(poly, room_margin_m, doors_of.get(name))) for name, poly in rooms
+        ]
         self.pose_estimate: tuple[float, float, float] | None = None
 
     def static_facts(self) -> list[Atom]:

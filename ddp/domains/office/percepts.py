@@ -43,6 +43,9 @@ class OfficeParams:
     stuck_m: float = 0.25
     pressed_window_s: float = 2.5  # pressed: blocked ahead and moved less than pressed_m
     pressed_m: float = 0.08
+    pressed_turn_rad: float = (
+        0.3  # ... and turned less than this (turning on the spot is not stuck)
+    )
     circling_window_s: float = 40.0  # circling: a long path that got nowhere
     circling_m: float = 1.0
     circling_path_m: float = 5.0
@@ -85,6 +88,7 @@ class OfficePercepts:
         "front_m",
         "avoid_dir",
         "open_dir",
+        "open_free_m",
         "left_lat_m",
         "right_lat_m",
         "bump_front",
@@ -137,7 +141,12 @@ class OfficePerception:
         self._rep_cos = self.cos * front * (q.repulse_gain / q.repulse_m)
         self._rep_sin = self.sin * front * (q.repulse_gain / q.repulse_m)
         self._normals = np.zeros(0)
-        self._open_kernel = np.ones(9) / 9.0
+        # escape directions: every 10 degrees across the laser's field, and for each the
+        # beams' coordinates along and across it (for the free length of the robot's swath)
+        phi = np.radians(np.arange(-90.0, 90.1, 10.0))
+        self._escape_dirs = phi
+        self._escape_cos = np.cos(phi)[:, None]
+        self._escape_sin = np.sin(phi)[:, None]
         self._scan: tuple | None = None
         p = self.p = OfficePercepts()
         p.ir_range = self.spec.ir_range_m
@@ -152,6 +161,9 @@ class OfficePerception:
         self._abeam = Latch()
         self._progress = Progress(self.params.stuck_window_s, 0.5, dt_s)
         self._pressed = Progress(self.params.pressed_window_s, 0.25, dt_s)
+        self._turned = Progress(
+            self.params.pressed_window_s, 0.25, dt_s
+        )  # heading on a unit circle
         self._circling = Progress(self.params.circling_window_s, 1.0, dt_s)
         self._near = Smooth(0.2, dt_s)
         self._passed = SeenWithin(self.params.door_passed_hold_s, dt_s)
@@ -184,7 +196,7 @@ class OfficePerception:
 
         if r.laser_fresh or self._scan is None:
             self._scan = self._laser_features(r.laser_m)
-        front, avoid_dir, corr, openings, open_dir, lat_l, lat_r = self._scan
+        front, avoid_dir, corr, openings, open_dir, open_free, lat_l, lat_r = self._scan
         p.left_lat_m = lat_l - self.spec.width_m / 2  # side to the nearest thing (laser)
         p.right_lat_m = lat_r - self.spec.width_m / 2
         p.front_m = front
@@ -193,6 +205,7 @@ class OfficePerception:
         p.danger_recent = self._danger.update(danger)
         p.avoid_dir = avoid_dir
         p.open_dir = open_dir
+        p.open_free_m = open_free
         p.corridor = self._corridor.update(1.0 if corr else 0.0)
         self._update_door(r, openings if r.laser_fresh else [])
         k = self.tick % 400
@@ -206,7 +219,14 @@ class OfficePerception:
         still = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
         blocked = p.bump_front or p.bump_back or front < 0.3
         full = self._pressed.update(ox, oy)
-        pressed = blocked and full and self._pressed.displacement_m < q.pressed_m
+        oa = r.odometry[2]
+        self._turned.update(math.cos(oa), math.sin(oa))  # chord ~ net heading change (rad)
+        pressed = (
+            blocked
+            and full
+            and self._pressed.displacement_m < q.pressed_m
+            and self._turned.displacement_m < q.pressed_turn_rad
+        )
         c = self._circling
         circling = (
             c.update(ox, oy) and c.displacement_m < q.circling_m and c.path_m > q.circling_path_m
@@ -216,9 +236,10 @@ class OfficePerception:
 
     def _laser_features(
         self, rng_m: np.ndarray
-    ) -> tuple[float, float, bool, list[tuple], float, float, float]:
+    ) -> tuple[float, float, bool, list[tuple], float, float, float, float]:
         """Free distance in the swept path, avoidance direction, corridor test, openings,
-        the most open direction, the lateral distances to the left and to the right."""
+        the escape direction and its free length, the lateral distances to the left and to
+        the right."""
         q = self.params
         px = rng_m * self.cos  # laser frame
         py = rng_m * self.sin
@@ -234,10 +255,22 @@ class OfficePerception:
         ahead = float(rng_m[self.ahead].min())
         corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
         openings = self._detect(rng_m, px + self.spec.laser_x_m, py)
-        # the most open direction: the widest stretch of far beams (9 beams, about 18°)
-        window = np.convolve(rng_m, self._open_kernel, mode="same")
-        open_dir = float(self.angles[int(np.argmax(window))])
-        return front, max(-1.2, min(1.2, avoid)), corr, openings, open_dir, lat_l, lat_r
+        open_dir, open_free = self._escape_direction(px + self.spec.laser_x_m, py)
+        avoid = max(-1.2, min(1.2, avoid))
+        return front, avoid, corr, openings, open_dir, open_free, lat_l, lat_r
+
+    def _escape_direction(self, bx: np.ndarray, by: np.ndarray) -> tuple[float, float]:
+        """The direction (body frame, rad) in which a swath as wide as the robot is free the
+        longest (capped at 2 m; nearer the heading wins a tie), and that free length: where
+        to get out when stuck. A gap the robot does not fit through is not open."""
+        along = self._escape_cos * bx + self._escape_sin * by  # (directions, beams)
+        across = self._escape_cos * by - self._escape_sin * bx
+        half = self.spec.width_m / 2 + 0.05
+        blocking = (np.abs(across) < half) & (along > 0)
+        free = np.where(blocking, along, np.inf).min(axis=1)
+        score = np.minimum(free, 2.0) - 0.05 * np.abs(self._escape_dirs)
+        best = int(np.argmax(score))
+        return float(self._escape_dirs[best]), float(free[best])
 
     # -- doors -------------------------------------------------------------------------
     def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
