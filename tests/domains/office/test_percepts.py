@@ -89,3 +89,41 @@ def test_circling_is_caught_by_the_long_window():
     stuck = drive(lambda t: Command(0.3, 0.6), 45.0)
     assert not any(stuck[: 39 * 40])  # each 8 s stretch moves more than 0.25 m
     assert all(stuck[round(41 * 40) :])
+
+
+def test_the_escape_direction_is_not_a_gap_narrower_than_the_robot():
+    # facing the 0.25 m gap in the corridor's west wall (y 3.0-3.25) from 0.5 m: the laser
+    # sees far through it, but the robot (0.35 m wide) does not fit; along the corridor
+    # (north or south) a swath as wide as the robot is free for more than 2 m
+    _, p = perceive_at(0.5, 3.125, heading_deg=180.0, ticks=8)
+    assert abs(p.open_dir) >= math.radians(60)
+    assert p.open_free_m >= 1.5
+
+
+def test_the_escape_direction_is_straight_ahead_when_the_corridor_is_open():
+    _, p = perceive_at(1.1, 1.0, heading_deg=90.0, ticks=8)
+    assert abs(p.open_dir) <= math.radians(10) and p.open_free_m >= 1.9
+
+
+def drive_from(x, y, heading_deg, commands, seconds):
+    world = World(ARENA, noise=Noise.ideal(), start=Start("probe", x, y, math.radians(heading_deg)))
+    perception = OfficePerception(spec=world.spec)
+    out = []
+    for k in range(round(seconds / world.dt_s)):
+        out.append(perception.update(world.sense()).stuck)
+        world.step(commands(k * world.dt_s))
+    return out
+
+
+def test_pushing_against_a_wall_is_pressed_within_the_short_window():
+    # 0.35 m from the east wall, facing it, driving into it: blocked ahead, no progress
+    stuck = drive_from(1.85, 1.5, 0.0, lambda t: Command(0.15, 0.0), 4.0)
+    assert any(stuck[: round(3.5 * 40)])
+
+
+def test_turning_on_the_spot_by_a_wall_is_not_pressed():
+    # the same place, turning on the spot: blocked ahead at times, but turning is progress
+    # for the pressed test; only the 8 s window (no net displacement) calls it stuck
+    stuck = drive_from(1.85, 1.5, 0.0, lambda t: Command(0.0, 1.0), 10.0)
+    assert not any(stuck[: 7 * 40])
+    assert all(stuck[round(8.6 * 40) :])
