@@ -1,10 +1,12 @@
-"""Errors users see: bad input (exit 2, ``FILE:LINE:COL: message``) and "no result" (exit 1).
+"""Errors users see: bad input (exit 2, ``FILE:LINE:COL: message``), an output that cannot be
+written (exit 2) and "no result" (exit 1).
 
 Library code raises these; only the CLI turns them into exit codes and stderr lines.
 """
 
 from __future__ import annotations
 
+import errno
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,3 +48,41 @@ class NoResult(DDPError):
     """A well-formed request that yields nothing (unsolvable, timed out, goal not reached)."""
 
     exit_code = 1
+
+
+# errno values that mean "this output cannot be written here" (not a bug): a full disk or
+# quota, a file-size limit, no permission, a read-only file system
+OUTPUT_ERRNOS = frozenset(
+    getattr(errno, name)
+    for name in ("ENOSPC", "EDQUOT", "EFBIG", "EACCES", "EPERM", "EROFS")
+    if hasattr(errno, name)
+)
+
+
+@dataclass
+class OutputError(DDPError):
+    """An output that cannot be written (disk full, file too large, no permission);
+    ``kept`` says what survived, e.g. the records of a run up to the failure."""
+
+    path: str | Path | None
+    reason: str
+    kept: str = ""
+
+    exit_code = 2
+
+    def __post_init__(self) -> None:
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        where = f" {self.path}" if self.path not in (None, "") else ""
+        return f"cannot write{where}: {self.reason}" + (f"; {self.kept}" if self.kept else "")
+
+    @classmethod
+    def from_os_error(
+        cls, exc: OSError, path: str | Path | None = None, kept: str = ""
+    ) -> OutputError:
+        """From an OSError of a writer: its file (else ``path``), its reason and errno."""
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        if exc.errno is not None:
+            reason = f"{reason} (errno {exc.errno}, {errno.errorcode.get(exc.errno, '?')})"
+        return cls(exc.filename or path, reason, kept)

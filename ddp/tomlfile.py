@@ -34,6 +34,30 @@ from ddp.errors import InputError
 T = TypeVar("T")
 
 
+def read_text(path: str | Path) -> str:
+    """A text file as ddp reads every one (TOML, chronicles, facts.jsonl): UTF-8, with a
+    leading byte-order mark accepted; bytes that are not UTF-8, and a file that cannot be
+    read, are an InputError (at the line and column of the first bad byte).
+    """
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except IsADirectoryError:
+        raise InputError(p, "is a directory, not a file") from None
+    except OSError as exc:
+        raise InputError(p, f"cannot read: {exc.strerror or exc}") from None
+    data = data.removeprefix(b"\xef\xbb\xbf")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start]
+        line = before.count(b"\n") + 1
+        col = len(before) - (before.rfind(b"\n") + 1) + 1
+        raise InputError(
+            p, f"not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be decoded", line, col
+        ) from None
+
+
 def toml_error(exc: tomllib.TOMLDecodeError, text: str, path: str | Path | None) -> InputError:
     """An InputError at the line and column of a tomllib decode error."""
     line = getattr(exc, "lineno", None)
@@ -101,11 +125,7 @@ class TomlDoc:
     @classmethod
     def read(cls, path: str | Path) -> TomlDoc:
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise InputError(p, f"cannot read: {exc.strerror or exc}") from None
-        return cls.parse(text, p)
+        return cls.parse(read_text(p), p)
 
     def table(self, name: str) -> Table:
         """The table ``name`` (dotted for subtables, ``deliberation.timeouts``); empty if absent."""

@@ -8,6 +8,7 @@ are decided now, by the rules, at their logged times.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,33 +18,73 @@ from ddp.beliefbase.atoms import Atom
 from ddp.beliefbase.base import BeliefBase
 from ddp.beliefbase.records import ACCEPTED, EVENTS, RECOGNIZED, REJECTED, Event, Source
 from ddp.errors import InputError
+from ddp.tomlfile import read_text
 
 
-def read_jsonl(path: str | Path) -> list[dict[str, Any]]:
-    """One JSON object a line; blank lines skipped; ``InputError`` at the bad line."""
+def read_jsonl_lines(
+    path: str | Path, warnings: list[str] | None = None
+) -> list[tuple[int, dict[str, Any]]]:
+    """One JSON object a line, each with its 1-based line number; blank lines skipped, a
+    byte-order mark accepted; ``InputError`` at a bad line.
+
+    A last line without its newline that is not JSON is what a crash leaves (the writer
+    was cut off mid-line): it is dropped, every complete line is kept, and ``warnings``
+    (if given) gets a message that says what was dropped.
+    """
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise InputError(path, f"cannot read: {exc.strerror or exc}") from None
+    text = read_text(path)
+    lines = text.split("\n")
     rows = []
     for number, line in enumerate(lines, start=1):
         if not line.strip():
             continue
         try:
-            row = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise InputError(path, f"not JSON: {exc.msg}", number, exc.colno) from None
+            row = json.loads(line, parse_constant=_no_constant)
+        except ValueError as exc:
+            if number == len(lines) and not text.endswith("\n"):
+                if warnings is not None:
+                    shown = line if len(line) <= 60 else line[:57] + "..."
+                    warnings.append(
+                        f"{path}:{number}:1: the last line is cut short (a crash?): "
+                        f"dropped {shown!r}; the {len(rows)} complete lines before it are kept"
+                    )
+                break
+            message = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
+            col = exc.colno if isinstance(exc, json.JSONDecodeError) else 1
+            raise InputError(path, f"not JSON: {message}", number, col) from None
         if not isinstance(row, dict):
             raise InputError(path, "each line must be a JSON object", number, 1)
-        rows.append(row)
+        rows.append((number, row))
     return rows
 
 
-def fact_events(path: str | Path) -> list[Event]:
-    """The belief events of a ``facts.jsonl`` (lines of other kinds are skipped)."""
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def read_jsonl(path: str | Path, warnings: list[str] | None = None) -> list[dict[str, Any]]:
+    """The objects of :func:`read_jsonl_lines`, without their line numbers."""
+    return [row for _, row in read_jsonl_lines(path, warnings)]
+
+
+def fact_events(path: str | Path, warnings: list[str] | None = None) -> list[Event]:
+    """The belief events of a ``facts.jsonl`` (lines of other kinds are skipped); a time
+    that is not a finite number, or earlier than the line before's, is an InputError at
+    its line."""
     events = []
-    for number, row in enumerate(read_jsonl(path), start=1):
+    last = -math.inf
+    for number, row in read_jsonl_lines(path, warnings):
+        if "time" in row:
+            time_s = row["time"]
+            if isinstance(time_s, bool) or not isinstance(time_s, int | float):
+                raise InputError(path, f"'time' must be a number, not {time_s!r}", number, 1)
+            if not math.isfinite(time_s):
+                raise InputError(path, f"'time' must be finite, not {time_s}", number, 1)
+            if time_s < last:
+                raise InputError(
+                    path, f"time {time_s} goes back (the line before says {last})", number, 1
+                )
+            last = time_s
         if row.get("event") not in EVENTS or "fact" not in row:
             continue
         try:
@@ -83,6 +124,7 @@ class Run:
     belief_base: BeliefBase
     plans: PlanLog | None
     meta: dict[str, Any]
+    warnings: list[str] = field(default_factory=list)  # e.g. a crash-cut last line dropped
 
 
 def replay(events: Iterable[Event], rules: Iterable[str | Path] = ()) -> BeliefBase:
@@ -115,13 +157,20 @@ def load_run(run_dir: str | Path, rules: Iterable[str | Path] = ()) -> Run:
     if not facts.is_file():
         raise InputError(directory, "not a run directory (no facts.jsonl)")
     meta: dict[str, Any] = {}
-    if (directory / "run.json").is_file():
+    run_json = directory / "run.json"
+    if run_json.is_file():
         try:
-            meta = json.loads((directory / "run.json").read_text(encoding="utf-8"))
+            meta = json.loads(read_text(run_json))
         except json.JSONDecodeError as exc:
-            raise InputError(directory / "run.json", exc.msg, exc.lineno, exc.colno) from None
-    listed = [directory / p for p in meta.get("rules", [])] if isinstance(meta, dict) else []
-    base = replay(fact_events(facts), [*rules, *listed])
+            raise InputError(run_json, exc.msg, exc.lineno, exc.colno) from None
+        if not isinstance(meta, dict):
+            raise InputError(run_json, "run.json must be a JSON object")
+    listed = meta.get("rules", [])
+    if not isinstance(listed, list) or not all(isinstance(p, str) for p in listed):
+        raise InputError(run_json, "'rules' must be a list of file names (strings)")
+    warnings: list[str] = []
+    events = fact_events(facts, warnings)
+    base = replay(events, [*rules, *(directory / p for p in listed)])
     plans = directory / "plan.jsonl"
-    plan_log = PlanLog(read_jsonl(plans)) if plans.is_file() else None
-    return Run(base, plan_log, meta)
+    plan_log = PlanLog(read_jsonl(plans, warnings)) if plans.is_file() else None
+    return Run(base, plan_log, meta, warnings)

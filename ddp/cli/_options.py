@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -24,3 +25,36 @@ def log_and_chronicles(*, required: bool, help: str) -> Callable[[Any], Any]:
         return click.argument("log", type=click.Path(dir_okay=False))(command)
 
     return decorate
+
+
+class FiniteFloat(click.ParamType):
+    """A finite number (no ``nan``, ``inf`` or overflow to it), above ``low`` (or at it,
+    with ``low_open=False``) and at most ``high``."""
+
+    name = "number"
+
+    def __init__(
+        self, low: float | None = None, high: float | None = None, low_open: bool = True
+    ) -> None:
+        self.low, self.high, self.low_open = low, high, low_open
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> float:
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        if self.low is not None and (number < self.low or (self.low_open and number == self.low)):
+            relation = "greater than" if self.low_open else "at least"
+            self.fail(f"{value!r}: must be {relation} {self.low:g}", param, ctx)
+        if self.high is not None and number > self.high:
+            self.fail(f"{value!r}: must be at most {self.high:g}", param, ctx)
+        return number
+
+
+POSITIVE = FiniteFloat(0.0)
+NON_NEGATIVE = FiniteFloat(0.0, low_open=False)
+SEED = click.IntRange(0, 2**32 - 1)  # numpy's and pymunk's seeds: 32-bit, not negative

@@ -22,15 +22,37 @@ def check_chronicles(path: Path) -> str:
     return "\n".join([summary, *unanchored_notes(chronicles)])
 
 
-def check_arena(path: Path) -> str:
-    """An arena file (or a scenario.toml): TOML, schema, robot clear of walls at each start."""
+def is_scenario_file(path: Path) -> bool:
+    """A TOML file is a scenario (of any name) if it has ``[scenario]`` or an
+    ``[arena] file = ...`` key; else it is an arena."""
+    from ddp.tomlfile import TomlDoc
+
     if path.name == "scenario.toml":
+        return True
+    data = TomlDoc.read(path).data
+    arena = data.get("arena")
+    return "scenario" in data or (isinstance(arena, dict) and "file" in arena)
+
+
+def check_arena(path: Path) -> str:
+    """An arena file, or a scenario file (any name: one with [scenario] or an [arena]
+    file): for a scenario exactly what ``ddp run`` validates before its first tick."""
+    if is_scenario_file(path):
         from ddp.scenario import check_scenario
 
         return check_scenario(path)
     from ddp.sim.arena import check_file
 
     return check_file(path)
+
+
+def check_rules(path: Path) -> str:
+    """A belief-rules file (.lp): grounded by clingo together with the generic rules, as
+    a run's belief base does."""
+    from ddp.beliefbase import BeliefBase
+
+    BeliefBase([path])
+    return "belief rules, grounded with the generic rules"
 
 
 def check_influence(path: Path) -> str:
@@ -57,6 +79,7 @@ CHECKERS: dict[str, Callable[[Path], str]] = {
     ".toml": check_arena,
     ".txt": check_influence,
     ".pddl": check_pddl,
+    ".lp": check_rules,
 }
 
 
@@ -64,21 +87,31 @@ CHECKERS: dict[str, Callable[[Path], str]] = {
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON object per file.")
 def check(files: tuple[str, ...], as_json: bool) -> int:
-    """Validate FILES; exit 0 if all are well formed, 2 at the first malformed one.
+    """Validate FILES; exit 0 if all are well formed, 2 if any is not (each bad file's
+    error on stderr as FILE:LINE:COL: message; with --json also as a JSON object).
 
-    The kind of a file is its suffix (.chr chronicles, and whatever else is registered).
+    The kind of a file is its suffix: .chr chronicles (the files together, too: no name
+    twice), .toml arenas and scenario files, .txt influence matrices, .pddl PDDL, .lp
+    belief rules.
     """
     names: list[Path] = [Path(f) for f in files]
+    failed = False
+
+    def report(path: Path, exc: InputError) -> None:
+        nonlocal failed
+        failed = True
+        click.echo(str(exc), err=True)
+        if as_json:
+            record = {"file": str(path), "ok": False, "error": exc.message}
+            record |= {"at": str(exc.path), "line": exc.line, "col": exc.col}
+            click.echo(json.dumps(record))
+
     for path in names:
-        checker = CHECKERS.get(path.suffix.lower())
-        if checker is None:
-            known = ", ".join(sorted(CHECKERS))
-            raise InputError(
-                path, f"unknown file kind '{path.suffix or path.name}'; ddp check knows {known}"
-            )
-        if not path.exists():
-            raise InputError(path, "no such file")
-        summary, *notes = checker(path).split("\n")
+        try:
+            summary, *notes = _check_one(path).split("\n")
+        except InputError as exc:
+            report(path, exc)
+            continue
         if as_json:
             record = {"file": str(path), "ok": True, "summary": summary}
             click.echo(json.dumps(record | ({"notes": notes} if notes else {})))
@@ -86,4 +119,26 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
             click.echo(f"{path}: ok ({summary})")
             for note in notes:
                 click.echo(f"{path}: note: {note}")
-    return 0
+    chronicle_files = [p for p in names if p.suffix.lower() == ".chr"]
+    if len(chronicle_files) > 1 and not failed:  # the files together: names unique
+        from ddp.recognizer.language import load_chronicles
+
+        try:
+            load_chronicles(chronicle_files)
+        except InputError as exc:
+            report(Path(str(exc.path)), exc)
+    return 2 if failed else 0
+
+
+def _check_one(path: Path) -> str:
+    checker = CHECKERS.get(path.suffix.lower())
+    if checker is None:
+        known = ", ".join(sorted(CHECKERS))
+        raise InputError(
+            path, f"unknown file kind '{path.suffix or path.name}'; ddp check knows {known}"
+        )
+    if not path.exists():
+        raise InputError(path, "no such file")
+    if not path.is_file():
+        raise InputError(path, "not a regular file")
+    return checker(path)

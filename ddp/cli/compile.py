@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import click
 
+from ddp.cli._options import FiniteFloat
+
+# the shortest tick: durations (at most 1e6 s) stay inside clingo's 32-bit integers
+MIN_DT_S = 1e-3
+
 HEADER = """\
 % ASP program compiled by `ddp compile` from: {files}
 % for logs with a tick of {dt:g} s (durations in ticks depend on it).
@@ -23,10 +28,10 @@ HEADER = """\
 @click.option(
     "--dt",
     "dt_s",
-    type=float,
+    type=FiniteFloat(MIN_DT_S, 1.0, low_open=False),
     default=0.025,
     show_default=True,
-    help="Tick period of the logs (s).",
+    help=f"Tick period of the logs (s), {MIN_DT_S:g} to 1.",
 )
 @click.option("--generated-only", is_flag=True, help="Print only the chronicle-specific rules.")
 def compile_(files: tuple[str, ...], dt_s: float, generated_only: bool) -> int:
@@ -34,8 +39,6 @@ def compile_(files: tuple[str, ...], dt_s: float, generated_only: bool) -> int:
     from ddp.recognizer.compiler import compile_chronicles
     from ddp.recognizer.language import load_chronicles
 
-    if dt_s <= 0:
-        raise click.BadParameter("must be positive", param_hint="--dt")
     program = compile_chronicles(load_chronicles(files), dt_s)
     click.echo(HEADER.format(files=", ".join(files), dt=dt_s, first=files[0]))
     click.echo(program.generated() if generated_only else program.text())

@@ -5,10 +5,12 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 
 from ddp.cli._live_shell import PauseHook, ShellSession, shell_core
+from ddp.cli._options import NON_NEGATIVE, POSITIVE, SEED
 
 # The examples shipped with the source tree; `ddp run` alone runs the mail-delivery mission,
 # and `ddp run NAME` any example by its folder name.
@@ -34,12 +36,20 @@ def resolve_scenario(scenario: Path | None) -> Path:
     )
 
 
+def _out_dir(value: str | None) -> Path | None:
+    if value is not None and not value.strip():
+        raise click.BadParameter("empty path; name a directory, or leave out --out")
+    return Path(value) if value is not None else None
+
+
 @click.command(name="run")
 @click.argument("scenario", type=click.Path(path_type=Path), required=False)
 @click.option(
-    "--seconds", type=float, default=None, help="Simulated seconds (default: the scenario's)."
+    "--seconds", type=POSITIVE, default=None, help="Simulated seconds (default: the scenario's)."
 )
-@click.option("--seed", type=int, default=None, help="Random seed (default: the scenario's).")
+@click.option(
+    "--seed", type=SEED, default=None, help="Random seed, 0 to 2^32-1 (default: the scenario's)."
+)
 @click.option(
     "--arena",
     type=click.Path(path_type=Path, dir_okay=False),
@@ -59,9 +69,15 @@ def resolve_scenario(scenario: Path | None) -> Path:
 )
 @click.option(
     "--out",
-    type=click.Path(path_type=Path),
+    type=click.Path(),  # a str: click would turn '' into '.'
+    callback=lambda ctx, param, value: _out_dir(value),
     default=None,
-    help="Run directory (default: runs/<scenario>-seed<N>/).",
+    help="Run directory: new or empty (default: a new runs/<scenario>-seed<N>[-K]/).",
+)
+@click.option(
+    "--overwrite",
+    is_flag=True,
+    help="Replace the run in --out (emptied only after the input was validated).",
 )
 @click.option("--no-plots", is_flag=True, help="Skip the activation and trajectory pictures.")
 @click.option("--gif", is_flag=True, help="Also write an animated trajectory.gif.")
@@ -88,7 +104,7 @@ def resolve_scenario(scenario: Path | None) -> Path:
     "--shell-at",
     "shell_at",
     multiple=True,
-    type=float,
+    type=NON_NEGATIVE,
     metavar="SECONDS",
     help="Pause at this simulated time with the shell on the live belief base; repeatable.",
 )
@@ -100,6 +116,7 @@ def run(
     start: str | None,
     deliveries: tuple[str, ...],
     out: Path | None,
+    overwrite: bool,
     no_plots: bool,
     gif: bool,
     as_json: bool,
@@ -114,7 +131,10 @@ def run(
     SCENARIO may also name a shipped example (example1, mail_delivery); without it the
     mail-delivery mission runs.
 
-    Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
+    The run directory is its own: without --out a new runs/<scenario>-seed<N>/ (then
+    -2, -3, … when taken); an --out that holds a run is refused unless --overwrite, and
+    one that another run is writing to is refused always. Nothing is written before the
+    input is valid. Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
     --no-plots) activations.png and trajectory.png, and plan.jsonl for a scenario with
     [deliberation]. Events (plans, operators, recognitions, belief changes) are printed
     to stdout as they happen, one line each (JSON lines with --json, run.json last).
@@ -124,13 +144,15 @@ def run(
     state ('continue' resumes, 'stop' ends the run).
     """
     from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from ddp.cli._events import describe_event
-    from ddp.runtime.loop import RunStatus
     from ddp.scenario import prepare
-    from ddp.scenario.results import succeeded
+    from ddp.scenario.config import MAX_SECONDS
 
+    if seconds is not None and seconds > MAX_SECONDS:
+        raise click.BadParameter(
+            f"{seconds:g}: must be at most {MAX_SECONDS:g}", param_hint="'--seconds'"
+        )
     console = Console(stderr=True)
 
     def on_event(event: dict) -> None:
@@ -148,8 +170,32 @@ def run(
         fault_texts=faults,
         errands=deliveries,
         unplug_deliberation=no_deliberation,
+        overwrite=overwrite,
         on_event=on_event,
     )
+    try:
+        return _run(parts, seconds, no_plots, gif, as_json, quiet, open_shell, shell_at, console)
+    finally:
+        parts.release()
+
+
+def _run(
+    parts: Any,
+    seconds: float | None,
+    no_plots: bool,
+    gif: bool,
+    as_json: bool,
+    quiet: bool,
+    open_shell: bool,
+    shell_at: tuple[float, ...],
+    console: Any,
+) -> int:
+    """The prepared run, its pictures and its summary; the exit status."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from ddp.runtime.loop import RunStatus
+    from ddp.scenario.results import succeeded
+
     sc, run_dir = parts.scenario, parts.run_dir
     secs = sc.seconds if seconds is None else seconds
     dt_s = parts.world.dt_s

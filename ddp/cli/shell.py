@@ -27,6 +27,8 @@ def shell(run_dir: str, rules: tuple[str, ...]) -> int:
     from ddp.cli._live_shell import ShellSession
 
     run = load_run(run_dir, rules)
+    for warning in run.warnings:
+        click.echo(f"warning: {warning}", err=True)
     core = Shell(run.belief_base, run.plans)
     session = ShellSession(core)
     session.run(paused=False)

@@ -16,11 +16,16 @@ from pathlib import Path
 
 from ddp.errors import InputError
 from ddp.recognizer.qualitative import TickParams
+from ddp.tomlfile import read_text
 
 KINDS = ("hi", "lo", "rise", "fall")
 PARAM_KEYS = ("hi", "lo", "tol", "min", "min_hi", "min_lo")
 _DURATION = re.compile(r"^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(s|ms)$")
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+# The longest duration (min=, within): with ticks of at least 1 ms (``ddp compile --dt``)
+# a duration in ticks, plus the tick it is counted from, stays inside clingo's 32-bit
+# integers (2^31 - 1); a longer one would silently change what is recognized.
+MAX_DURATION_S = 1e6
 
 
 @dataclass(frozen=True)
@@ -262,12 +267,9 @@ def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
     seen: dict[str, Chronicle] = {}
     for p in paths:
         p = Path(p)
-        try:
-            text = p.read_text()
-        except FileNotFoundError:
-            raise InputError(p, "no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError(p, f"cannot read: {exc}") from None
+        if not p.exists():
+            raise InputError(p, "no such file")
+        text = read_text(p)  # a byte-order mark is skipped, non-UTF-8 bytes located
         for c in parse_text(text, p):
             if c.name in seen:
                 first = seen[c.name]
@@ -293,7 +295,16 @@ def parse_duration(text: str, path, line: int, col: int) -> float:
             col,
         )
     value = float(m.group(1) + (m.group(2) or ""))
-    return value / 1000.0 if m.group(3) == "ms" else value
+    seconds = value / 1000.0 if m.group(3) == "ms" else value
+    if not math.isfinite(seconds) or seconds > MAX_DURATION_S:
+        raise InputError(
+            path,
+            f"duration '{text}' too long: at most {MAX_DURATION_S:g} s (clingo counts ticks "
+            "in 32-bit integers)",
+            line,
+            col,
+        )
+    return seconds
 
 
 class _Builder:

@@ -54,6 +54,9 @@ class LoopState:
     readings: Readings | None = None
     stop_reason: str | None = None
     interrupted: bool = False  # Ctrl-C or SIGTERM (not a hook's request)
+    # the run is finishing (hooks' on_finish, the recorder's close, run.json): a further
+    # Ctrl-C no longer raises, so that what was recorded is written out
+    finishing: bool = False
     on_event: Callable[[dict], None] | None = None
     # the robot's own pose estimate, if a hook keeps one (recorded beside the truth)
     pose_estimate: tuple[float, float, float] | None = None
@@ -90,6 +93,10 @@ class RunStatus(StrEnum):
     """A hook asked to stop (e.g. the goal was reached or found unreachable)."""
     INTERRUPTED = "interrupted"
     """Ctrl-C or SIGTERM: ended cleanly after the current tick."""
+    RUNNING = "running"
+    """Not ended (yet): run.json says so from the start, so a run that is killed says it."""
+    FAILED = "failed"
+    """An error ended it (e.g. an output could not be written); what was recorded is kept."""
 
 
 @dataclass(frozen=True)
@@ -105,24 +112,36 @@ PHASES = ("physics", "laser", "engine", "recording", "hooks")
 INTERRUPTED = "interrupted"  # the stop reason of an interruption
 
 
+_GUARDED: set[int] = set()  # ids of the states a graceful_interrupts block guards now
+
+
 @contextmanager
-def _graceful_interrupts(state: LoopState) -> Iterator[None]:
+def graceful_interrupts(state: LoopState) -> Iterator[None]:
     """Ctrl-C (SIGINT) and SIGTERM end the run after the current tick instead of raising
-    in the middle of it (e.g. inside clingo); a second Ctrl-C raises KeyboardInterrupt."""
-    if threading.current_thread() is not threading.main_thread():
+    in the middle of it (e.g. inside clingo); a second Ctrl-C during a tick raises
+    KeyboardInterrupt (out of a tick that hangs), but not once the run is finishing
+    (``state.finishing``: the hooks' on_finish, the recorder's close, run.json), so that
+    the records and run.json are written however often Ctrl-C is pressed.
+
+    Nested blocks for the same state are one block (the outermost restores the handlers).
+    """
+    if threading.current_thread() is not threading.main_thread() or id(state) in _GUARDED:
         yield
         return
 
     def stop(signum: int, frame: Any) -> None:
-        if state.interrupted and signum == signal.SIGINT:
-            raise KeyboardInterrupt
+        again = state.interrupted
         state.interrupted = True
         state.stop_reason = state.stop_reason or INTERRUPTED
+        if again and signum == signal.SIGINT and not state.finishing:
+            raise KeyboardInterrupt
 
     old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    _GUARDED.add(id(state))
     try:
         yield
     finally:
+        _GUARDED.discard(id(state))
         for sig, handler in old.items():
             signal.signal(sig, handler)
 
@@ -157,10 +176,10 @@ class ClosedLoop:
         Ctrl-C ends the run cleanly (status ``RunStatus.INTERRUPTED``); any other error closes the
         world (see ``World.close``) and propagates, after hooks and recorder are finished.
         """
-        with _graceful_interrupts(self.state):
+        with graceful_interrupts(self.state):
             try:
                 return self._run(seconds, progress)
-            except Exception:
+            except BaseException:
                 self.world.close()
                 raise
 
@@ -170,17 +189,17 @@ class ClosedLoop:
         world, engine, rec = self.world, self.engine, self.recorder
         timings = dict.fromkeys(PHASES, 0.0)
         clock = self.clock
-        st.truth = world.truth()
-        if rec is not None:
-            rec.record(0.0, engine.activations, st.truth, world.odometry())
-        for hook in self.hooks:
-            start = getattr(hook, "on_start", None)
-            if start is not None:
-                start(st)
         status = RunStatus.COMPLETED
-        tick = 0
+        tick = recorded = 0
         hooks = [h.on_tick for h in self.hooks]
         try:
+            st.truth = world.truth()
+            if rec is not None:
+                rec.record(0.0, engine.activations, st.truth, world.odometry())
+            for hook in self.hooks:
+                start = getattr(hook, "on_start", None)
+                if start is not None:
+                    start(st)
             for tick in range(1, n + 1):
                 if clock is None:
                     readings = world.sense()
@@ -194,6 +213,7 @@ class ClosedLoop:
                     if rec is not None:
                         odom = world.odometry()
                         rec.record(time_s, engine.activations, truth, odom, st.pose_estimate)
+                    recorded = tick
                 else:
                     t0 = clock()
                     readings = world.sense()
@@ -211,6 +231,7 @@ class ClosedLoop:
                     if rec is not None:
                         odom = world.odometry()
                         rec.record(time_s, engine.activations, truth, odom, st.pose_estimate)
+                    recorded = tick
                     t5 = clock()
                     timings["laser"] += t1 - t0
                     timings["engine"] += t2 - t1
@@ -220,18 +241,44 @@ class ClosedLoop:
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if st.interrupted or st.stop_reason is not None:
+                    st.finishing = True
                     status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
                     break
-        except KeyboardInterrupt:
+            st.finishing = True
+        except KeyboardInterrupt:  # a second Ctrl-C during a tick
+            st.finishing = True
+            if rec is not None and st.tick > recorded:  # the tick it cut: recorded as is
+                rec.record(
+                    st.time_s, engine.activations, st.truth, world.odometry(), st.pose_estimate
+                )
             status = RunStatus.INTERRUPTED
             st.interrupted = True
             st.stop_reason = st.stop_reason or INTERRUPTED
-        finally:
-            for hook in self.hooks:
-                finish = getattr(hook, "on_finish", None)
-                if finish is not None:
-                    finish(st)
-            if rec is not None:
-                rec.close(to_parquet=True)
-            st.events.close()
+        except BaseException:
+            self._finish(raising=False)  # the error that ended the run is the one to see
+            raise
+        self._finish(raising=True)
         return LoopResult(st.tick, st.time_s, status, st.stop_reason, timings)
+
+    def _finish(self, raising: bool) -> None:
+        """Every hook's on_finish, the recorder's close and the event log's, each done even
+        if one before it failed; the first error is raised after all (if ``raising``)."""
+        st = self.state
+        st.finishing = True
+        steps = [getattr(h, "on_finish", None) for h in self.hooks]
+        calls: list[Callable[[], Any]] = [
+            (lambda f=f: f(st))
+            for f in steps
+            if f is not None  # type: ignore[misc]
+        ]
+        if self.recorder is not None:
+            calls.append(lambda: self.recorder.close(to_parquet=True))  # type: ignore[union-attr]
+        calls.append(st.events.close)
+        first: BaseException | None = None
+        for call in calls:
+            try:
+                call()
+            except BaseException as exc:  # re-raised below
+                first = first or exc
+        if first is not None and raising:
+            raise first

@@ -3,11 +3,15 @@
 Every ``flush_every`` ticks (and on close) a record batch is appended to
 ``activations.arrows`` and ``truth.arrows``; a crash therefore loses at most the ticks
 since the last flush, and an interrupted run (Ctrl-C) loses none. A clean close converts
-both streams to Parquet (``activations.parquet``, ``truth.parquet``) and removes them.
+both streams to Parquet (``activations.parquet``, ``truth.parquet``) and removes them;
+a stream is removed only once its Parquet file is complete (written to a temporary name,
+then renamed), so a failed conversion (a full disk) keeps the stream.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -147,15 +151,36 @@ class Recorder:
         self._k = 0
 
     def close(self, to_parquet: bool = True) -> None:
-        """Flush, close the streams and (by default) convert them to Parquet."""
+        """Flush, close the streams and (by default) convert them to Parquet.
+
+        Each step is tried even if one before it failed (an OSError of a full disk, say);
+        the first error is raised at the end, and a stream whose Parquet file could not be
+        written stays on disk with every batch flushed before the error.
+        """
         if self.closed:
             return
-        self.flush()
-        self._act_stream.close()
-        self._truth_stream.close()
+        first: BaseException | None = None
+        try:
+            self.flush()
+        except BaseException as exc:  # re-raised below
+            first = exc
         self.closed = True
-        if to_parquet:
-            for stream, name in ((self.act_path, "activations"), (self.truth_path, "truth")):
-                table = read_stream(stream)
-                pq.write_table(table, self.run_dir / f"{name}.parquet")
-                stream.unlink()
+        for stream in (self._act_stream, self._truth_stream):
+            try:
+                stream.close()
+            except BaseException as exc:
+                first = first or exc
+        if to_parquet and first is None:
+            for stream_path, name in ((self.act_path, "activations"), (self.truth_path, "truth")):
+                target = self.run_dir / f"{name}.parquet"
+                partial = target.with_name(f".{target.name}.partial")
+                try:
+                    pq.write_table(read_stream(stream_path), partial)
+                    os.replace(partial, target)
+                    stream_path.unlink()
+                except BaseException as exc:
+                    with contextlib.suppress(OSError):
+                        partial.unlink()
+                    first = first or exc
+        if first is not None:
+            raise first

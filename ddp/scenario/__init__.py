@@ -20,9 +20,10 @@ from pathlib import Path
 from typing import Any
 
 from ddp.errors import InputError
-from ddp.scenario.assembly import Parts, build, check_scenario, deliberation_config
+from ddp.scenario.assembly import Parts, build, check_scenario, deliberation_config, trial_build
 from ddp.scenario.config import Scenario, load_scenario
 from ddp.scenario.results import ScenarioRun, default_run_dir, succeeded, write_run_json
+from ddp.scenario.rundir import claim
 
 __all__ = [
     "Parts",
@@ -36,6 +37,7 @@ __all__ = [
     "prepare",
     "run_scenario",
     "succeeded",
+    "trial_build",
     "write_run_json",
 ]
 
@@ -49,11 +51,16 @@ def prepare(
     fault_texts: Sequence[str] = (),
     errands: Sequence[str] = (),
     unplug_deliberation: bool = False,
+    overwrite: bool = False,
     **overrides: Any,
 ) -> Parts:
     """Load a scenario (unless given one) and assemble its closed loop, ready to ``run``.
 
-    ``seed`` defaults to the scenario's; ``out`` to ``runs/<name>-seed<N>/``; ``faults``
+    ``seed`` defaults to the scenario's; ``out`` to a new ``runs/<name>-seed<N>/`` (or
+    ``…-2``, ``…-3``, … if taken: see :mod:`ddp.scenario.rundir`); an ``out`` that holds a
+    run is refused unless ``overwrite``, and then emptied only after the whole input was
+    validated by a trial assembly. The directory stays locked until ``Parts.release``
+    (``run_scenario`` does it). ``faults``
     (``{"door_closed": "doorb"}``) are added to the domain's fault section, and so are
     ``fault_texts`` as written on the command line (``door_closed=doorb``); ``arena``
     replaces the scenario's floor plan; ``errands`` go to the domain (the office:
@@ -86,8 +93,17 @@ def prepare(
         skip = {"deliberation", *domain.needs_deliberation}
         overrides["skip_sections"] = (*overrides.get("skip_sections", ()), *skip)
     seed_ = scenario.seed if seed is None else seed
-    run_dir = Path(out) if out is not None else default_run_dir(scenario, seed_)
-    return build(scenario, seed_, run_dir, **overrides)
+    directory = claim(out, default_run_dir(scenario, seed_), overwrite)
+    try:
+        if directory.holds_run:  # validate everything before the old run is emptied
+            trial_build(scenario, seed_, **overrides)
+            directory.clear()
+        parts = build(scenario, seed_, directory.path, **overrides)
+    except BaseException:
+        directory.abandon()
+        raise
+    parts.directory = directory
+    return parts
 
 
 def run_scenario(
@@ -107,5 +123,8 @@ def run_scenario(
     """
     progress = overrides.pop("progress", None)
     parts = prepare(path, seed=seed, out=out, **overrides)
-    parts.run(seconds, progress=progress)
+    try:
+        parts.run(seconds, progress=progress)
+    finally:
+        parts.release()
     return ScenarioRun.load(parts.run_dir)

@@ -8,6 +8,7 @@ recognizer → the deliberation (belief base, planner, executor) → the domain'
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import tempfile
@@ -16,15 +17,17 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from ddp.errors import OUTPUT_ERRNOS, InputError, OutputError
 from ddp.executive.deliberation import Deliberation, DeliberationConfig
 from ddp.executive.localization import Setting
 from ddp.runtime.behavior import BehaviorDefinitionError
 from ddp.runtime.engine import Engine
 from ddp.runtime.events import EventLog
-from ddp.runtime.loop import ClosedLoop, LoopResult
+from ddp.runtime.loop import ClosedLoop, LoopResult, RunStatus, graceful_interrupts
 from ddp.runtime.recognition_hook import RecognitionHook
 from ddp.runtime.recorder import Recorder
 from ddp.scenario.config import Scenario, import_named
+from ddp.scenario.rundir import RunDirectory
 from ddp.sim.arena import load_arena
 from ddp.sim.robot import Noise
 from ddp.sim.world import World
@@ -86,16 +89,72 @@ class Parts:
     deliberation: Deliberation | None = None
     warnings: list[str] = field(default_factory=list)
 
+    directory: RunDirectory | None = None  # the claimed, locked run directory
+
     def run(
         self, seconds: float | None = None, progress: Callable[[int, int], None] | None = None
     ) -> tuple[LoopResult, dict]:
         """Run the loop for ``seconds`` of simulated time (default: the scenario's) and
-        write run.json; the loop result and run.json's content."""
-        from ddp.scenario.results import write_run_json
+        write run.json: first with status ``running``, at the end with the outcome (each
+        time atomically). Ctrl-C, however often, ends the run with run.json written. An
+        output that cannot be written (a full disk) is an :class:`OutputError` naming
+        what was kept; the loop result and run.json's content."""
+        from ddp.scenario.results import write_run_json, write_run_started
 
         secs = float(seconds if seconds is not None else self.scenario.seconds)
-        result = self.loop.run(secs, progress=progress)
-        return result, write_run_json(self, result)
+        state = self.loop.state
+        with graceful_interrupts(state):
+            try:
+                write_run_started(self)
+                result = self.loop.run(secs, progress=progress)
+                state.finishing = True
+                return result, write_run_json(self, result)
+            except OSError as exc:
+                if exc.errno not in OUTPUT_ERRNOS:
+                    raise
+                raise OutputError.from_os_error(exc, self.run_dir, self._failed(exc)) from exc
+
+    def _failed(self, exc: OSError) -> str:
+        """After an output error: run.json says ``failed`` if it still can be written;
+        what the run directory keeps, for the message."""
+        from ddp.scenario.results import write_run_json
+
+        state = self.loop.state
+        result = LoopResult(
+            state.tick, state.time_s, RunStatus.FAILED, f"error: {exc.strerror or exc}", {}
+        )
+        with contextlib.suppress(Exception):  # the disk is full: run.json stays "running"
+            write_run_json(self, result)
+        kept = [
+            name
+            for name in (
+                "activations.parquet",
+                "activations.arrows",
+                "truth.parquet",
+                "truth.arrows",
+                "facts.jsonl",
+                "plan.jsonl",
+                "run.json",
+            )
+            if (self.run_dir / name).is_file()
+        ]
+        return f"the records before it are kept in {self.run_dir} ({', '.join(kept)})"
+
+    def release(self) -> None:
+        """Unlock the run directory (after the run and its pictures)."""
+        if self.directory is not None:
+            self.directory.release()
+
+    def discard(self) -> None:
+        """Take apart a loop that will not run (a trial build): close the world and the
+        event logs, release the directory."""
+        try:
+            self.loop.state.events.close()
+            if self.deliberation is not None and self.deliberation.plan_log is not None:
+                self.deliberation.plan_log.close()
+        finally:
+            self.world.close()
+            self.release()
 
     def ticks(self, seconds: float | None = None) -> int:
         secs = float(seconds if seconds is not None else self.scenario.seconds)
@@ -128,6 +187,7 @@ def build(
         if scenario.section(name) is not None and name not in skip
     }
     arena = floor_plan = load_arena(scenario.arena_file)  # the plan the robot is given
+    _check_start(scenario, floor_plan, start)
     start = start or scenario.start
     if DELIBERATION not in skip:
         _generate_problem(scenario, arena, start, run_dir)
@@ -148,7 +208,7 @@ def build(
             behaviors = factory(**scenario.behaviors.params)
             engine = Engine(behaviors, perception, dt_s=world.dt_s)
         except BehaviorDefinitionError as exc:
-            raise scenario.table("behaviors").error(None, f"behaviors: {exc}") from None
+            raise _behaviors_error(scenario, exc) from None
         run_dir.mkdir(parents=True, exist_ok=True)
         recorder = (
             Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms])
@@ -188,6 +248,30 @@ def build(
         world.close()
         raise
     return parts
+
+
+def _behaviors_error(scenario: Scenario, exc: BehaviorDefinitionError) -> InputError:
+    """At the parameter's line for an unknown ``[behaviors.params.NAME]`` key, else at
+    ``[behaviors]``."""
+    for behavior, params in scenario.behaviors.params.items():
+        for key in params:
+            if str(exc) == f"{behavior}: unknown parameter '{key}'":
+                return scenario.table(f"behaviors.params.{behavior}").error(
+                    key, f"behaviors: {exc}"
+                )
+    return scenario.table("behaviors").error(None, f"behaviors: {exc}")
+
+
+def _check_start(scenario: Scenario, arena: Any, start: str | None) -> None:
+    """The start pose exists: an error at scenario.toml's ``start`` (or ``--start``)."""
+    name = start or scenario.start
+    names = [s.name for s in arena.starts]
+    if name in names or (name == "default" and names):
+        return
+    message = f"no start pose named '{name}' in {scenario.arena_file} (known: {', '.join(names) or 'none'})"
+    if start is not None:
+        raise InputError("--start", message)
+    raise scenario.table("arena").error("start", message)
 
 
 def _generate_problem(scenario: Scenario, arena: Any, start: str, run_dir: Path) -> None:
@@ -238,22 +322,30 @@ def _deliberation(
     )
 
 
+def trial_build(scenario: Scenario, seed: int | None = None, **overrides: Any) -> list[str]:
+    """Assemble the closed loop once in a temporary directory and take it apart again:
+    every error :func:`build` raises is raised here, and nothing is written where the run
+    will be (``ddp check``, and a run that replaces an earlier one). The warnings."""
+    trial = replace(
+        scenario,
+        overrides={k: dict(v) for k, v in scenario.overrides.items()},
+        override_sources={k: dict(v) for k, v in scenario.override_sources.items()},
+        warnings=list(scenario.warnings),
+    )
+    overrides["record"] = False
+    with tempfile.TemporaryDirectory(prefix="ddp-trial-") as tmp:
+        parts = build(trial, scenario.seed if seed is None else seed, Path(tmp), **overrides)
+        parts.discard()
+    return parts.warnings
+
+
 def check_scenario(path: str | Path) -> str:
-    """``ddp check scenario.toml``: the file, its arena, its sections, the start pose."""
-    scenario = load_scenario_checked(path)
-    arena = load_arena(scenario.arena_file)
-    World(arena, start=scenario.start)  # the robot must fit at its start pose
-    return f"scenario '{scenario.name}', arena '{arena.name}'"
-
-
-def load_scenario_checked(path: str | Path) -> Scenario:
-    """Load a scenario and read every section it has, so that errors show before a run."""
+    """``ddp check scenario.toml``: exactly what ``ddp run`` validates before its first
+    tick (the file, the domain's sections, the arena, the start pose, the behaviors and
+    their parameters, the chronicles, the deliberation), by assembling the loop once."""
     from ddp.scenario.config import load_scenario
 
     scenario = load_scenario(path)
-    behaviors_of(scenario)
-    if scenario.section(DELIBERATION) is not None:
-        with tempfile.TemporaryDirectory() as tmp:  # a problem made from the floor plan
-            _generate_problem(scenario, load_arena(scenario.arena_file), scenario.start, Path(tmp))
-            deliberation_config(scenario)
-    return scenario
+    trial_build(scenario)
+    arena = load_arena(scenario.arena_file)
+    return f"scenario '{scenario.name}', arena '{arena.name}'"

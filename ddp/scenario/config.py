@@ -33,6 +33,7 @@ of its own (the office: ``[faults]``). Every section is read by one loader,
 from __future__ import annotations
 
 import importlib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,6 +48,10 @@ MOVED_MODULES = {
     "ddp.runtime.office_behaviors": "ddp.domains.office.behaviors",
     "ddp.runtime.office_percepts": "ddp.domains.office.percepts",
 }
+# a run's length and seed: ticks (40 Hz) stay far inside clingo's 32-bit integers, seeds
+# are what numpy and pymunk take
+MAX_SECONDS = 1e6
+MAX_SEED = 2**32 - 1
 CORE_SECTIONS = ("scenario", "arena", "robot", "behaviors", "recognition", "deliberation")
 
 
@@ -145,6 +150,17 @@ def import_named(module_name: str, where: Table, key: str, what: str = "") -> An
         raise where.error(key, f"cannot import {what}'{module_name}': {exc}") from None
 
 
+def _finite_numbers(value: Any) -> bool:
+    """No NaN or infinity in a value (a number, or numbers in lists and tables)."""
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list):
+        return all(_finite_numbers(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite_numbers(v) for v in value.values())
+    return True
+
+
 def default_domain() -> Domain:
     """The domain of scenarios that name none (the office)."""
     return importlib.import_module(DEFAULT_DOMAIN).DOMAIN
@@ -198,8 +214,17 @@ def load_scenario(path: str | Path) -> Scenario:
                 "noise",
                 f"unknown noise key '{key}' (known: {', '.join(Noise.__dataclass_fields__)})",
             )
+    for key, value in robot.noise.items():
+        if value < 0:
+            raise robot_table.error("noise", f"noise '{key}' must not be negative ({value:g})")
     behaviors_table = doc.table("behaviors")
     behaviors = load_dataclass(BehaviorsSection, behaviors_table)
+    for behavior, params in behaviors.params.items():
+        for key, value in params.items():
+            if not _finite_numbers(value):
+                raise doc.table(f"behaviors.params.{behavior}").error(
+                    key, f"parameter '{key}' of {behavior} must be a finite number"
+                )
     warnings = []
     for attr in ("module", "perception"):
         value = getattr(behaviors, attr)
@@ -219,8 +244,12 @@ def load_scenario(path: str | Path) -> Scenario:
         if not cp.exists():
             raise recognition_table.error("chronicles", f"chronicle file '{c}' not found")
         chronicles.append(cp)
-    if meta.seconds <= 0:
-        raise meta_table.error("seconds", "'seconds' must be a positive number")
+    if not 0 < meta.seconds <= MAX_SECONDS:
+        raise meta_table.error(
+            "seconds", f"'seconds' must be a positive number, at most {MAX_SECONDS:g}"
+        )
+    if not 0 <= meta.seed <= MAX_SEED:
+        raise meta_table.error("seed", f"'seed' must be an integer from 0 to {MAX_SEED}")
     return Scenario(
         path=file,
         doc=doc,

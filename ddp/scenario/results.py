@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,20 +40,26 @@ class ScenarioRun:
     plan_events: list[dict]
     summary: dict[str, Any]
     events: list[dict] = field(default_factory=list)  # facts.jsonl, every key
+    warnings: list[str] = field(default_factory=list)  # what loading dropped, and why
 
     @classmethod
     def load(cls, run_dir: str | Path) -> ScenarioRun:
         import polars as pl
 
+        from ddp.beliefbase.runlog import read_jsonl
+        from ddp.tomlfile import read_text
+
         d = Path(run_dir)
         if not (d / "run.json").exists():
             raise InputError(d / "run.json", "no run.json: the run did not finish")
-        meta = json.loads((d / "run.json").read_text())
-        events = []
-        if (d / "facts.jsonl").exists():
-            events = [
-                json.loads(line) for line in (d / "facts.jsonl").read_text().splitlines() if line
-            ]
+        try:
+            meta = json.loads(read_text(d / "run.json"))
+        except json.JSONDecodeError as exc:
+            raise InputError(d / "run.json", exc.msg, exc.lineno, exc.colno) from None
+        if not isinstance(meta, dict) or meta.get("status") not in set(RunStatus):
+            raise InputError(d / "run.json", "not a run's run.json (no known 'status')")
+        warnings: list[str] = []  # a crash-cut last line of an event log, dropped
+        events = read_jsonl(d / "facts.jsonl", warnings) if (d / "facts.jsonl").exists() else []
         facts = pl.DataFrame(
             {
                 "time": [float(e.get("time", math.nan)) for e in events],
@@ -67,24 +74,26 @@ class ScenarioRun:
                 "chronicle": pl.String,
             },
         )
-        plan = []
-        if (d / "plan.jsonl").exists():
-            plan = [
-                json.loads(line) for line in (d / "plan.jsonl").read_text().splitlines() if line
-            ]
+        plan = read_jsonl(d / "plan.jsonl", warnings) if (d / "plan.jsonl").exists() else []
         return cls(
             run_dir=d,
             scenario=meta.get("scenario", ""),
             seed=int(meta.get("seed", 0)),
             seconds=float(meta.get("seconds", 0.0)),
             status=RunStatus(meta["status"]),
-            activations=pl.read_parquet(d / "activations.parquet"),
-            truth=pl.read_parquet(d / "truth.parquet"),
+            activations=_table(d, "activations"),
+            truth=_table(d, "truth"),
             facts=facts,
             plan_events=plan,
             summary=meta.get("summary", {}),
             events=events,
+            warnings=warnings,
         )
+
+    @property
+    def finished(self) -> bool:
+        """The run ended and wrote its outcome (not ``running`` or ``failed``)."""
+        return self.status not in (RunStatus.RUNNING, RunStatus.FAILED)
 
     # -- helpers for assertions ------------------------------------------------------
     def first_time(self, signal: str, above: float = 0.8, after: float = 0.0) -> float | None:
@@ -154,6 +163,19 @@ class ScenarioRun:
         return {**self.activations.row(i, named=True), **self.truth.row(i, named=True)}
 
 
+def _table(run_dir: Path, name: str) -> Any:
+    """``NAME.parquet``, else the recorder's stream ``NAME.arrows`` of a run cut short
+    (every batch flushed before the end)."""
+    import polars as pl
+
+    from ddp.logio import read_stream
+
+    parquet = run_dir / f"{name}.parquet"
+    if parquet.is_file() or not (run_dir / f"{name}.arrows").is_file():
+        return pl.read_parquet(parquet)
+    return pl.from_arrow(read_stream(run_dir / f"{name}.arrows"))
+
+
 def succeeded(summary: dict[str, Any]) -> bool:
     """A run's outcome by its run.json summary: the goal (if any) reached, and nothing
     claimed that ground truth says did not happen (a hook's ``false_claims``)."""
@@ -187,5 +209,31 @@ def write_run_json(parts: Parts, result: LoopResult) -> dict:
             summary.update(hook.summary(state))
         if hasattr(hook, "run_meta"):
             meta.update(hook.run_meta(state))
-    (parts.run_dir / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
+    write_json_atomic(parts.run_dir / "run.json", meta)
     return meta
+
+
+def write_run_started(parts: Parts) -> dict:
+    """``run.json`` before the first tick, status ``running``: a run that is killed (or
+    whose final run.json cannot be written) still says what it was."""
+    meta: dict[str, Any] = {
+        "scenario": parts.scenario.name,
+        "seed": parts.seed,
+        "seconds": 0.0,
+        "status": RunStatus.RUNNING,
+        "summary": {"warnings": parts.warnings},
+    }
+    write_json_atomic(parts.run_dir / "run.json", meta)
+    return meta
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON to a temporary file beside ``path``, then rename it over ``path``: a
+    reader sees the old content or the new, never a part."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        tmp.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise

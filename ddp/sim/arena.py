@@ -46,10 +46,21 @@ from pathlib import Path
 from typing import Any
 
 from ddp.errors import InputError
-from ddp.tomlfile import Locator, read_toml_text
+from ddp.tomlfile import Locator, read_text, read_toml_text
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
 Point = tuple[float, float]
+MAX_COORD_M = 1e4  # |x|, |y| of any point: an office floor, not the solar system
+
+
+def _is_coord(v: Any) -> bool:
+    """A finite number of at most ``MAX_COORD_M`` in size (not a bool)."""
+    return (
+        isinstance(v, int | float)
+        and not isinstance(v, bool)
+        and math.isfinite(v)
+        and abs(v) <= MAX_COORD_M
+    )
 
 
 @dataclass(frozen=True)
@@ -189,6 +200,10 @@ class _Parser:
             or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
         ):
             raise self.fail(table, index, key, f"'{key}' must be a point [x, y] in metres")
+        if not all(_is_coord(v) for v in value):
+            raise self.fail(
+                table, index, key, f"'{key}' must be finite, within ±{MAX_COORD_M:g} m: {value}"
+            )
         return (float(value[0]), float(value[1]))
 
     def number(
@@ -201,6 +216,8 @@ class _Parser:
         value = entry[key]
         if not isinstance(value, int | float) or isinstance(value, bool):
             raise self.fail(table, index, key, f"'{key}' must be a number")
+        if not math.isfinite(value):
+            raise self.fail(table, index, key, f"'{key}' must be a finite number, not {value}")
         return float(value)
 
     def name(self, table: str, index: int | None, entry: dict, key: str = "name") -> str:
@@ -228,6 +245,13 @@ class _Parser:
                 or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in p)
             ):
                 raise self.fail(table, index, "polygon", "polygon points must be [x, y]")
+            if not all(_is_coord(v) for v in p):
+                raise self.fail(
+                    table,
+                    index,
+                    "polygon",
+                    f"polygon points must be finite, within ±{MAX_COORD_M:g} m: {p}",
+                )
             points.append((float(p[0]), float(p[1])))
         return tuple(points)
 
@@ -341,9 +365,24 @@ def parse_arena(text: str, path: str | Path | None = None) -> Arena:
         start_name = str(s.get("name", "default"))
         x, y = ps.point("starts", i, s, "at")
         heading = ps.number("starts", i, s, "heading_deg", 0.0)
+        if abs(heading) > 360.0:
+            raise ps.fail("starts", i, "heading_deg", "'heading_deg' must be in [-360, 360]")
         starts.append(Start(start_name, x, y, math.radians(heading), ps.loc.table("starts", i)))
     if not walls:
         raise InputError(p, "an arena needs at least one [[walls]] entry", 1, 1)
+    points = [p for w in walls for p in (w.start, w.end)]
+    points += [p for r in rooms for p in r.polygon] + list(corridor or ())
+    x0, x1 = min(p[0] for p in points), max(p[0] for p in points)
+    y0, y1 = min(p[1] for p in points), max(p[1] for p in points)
+    for i, start in enumerate(starts):
+        if not (x0 <= start.x <= x1 and y0 <= start.y <= y1):
+            raise ps.fail(
+                "starts",
+                i,
+                "at",
+                f"start '{start.name}' at [{start.x:g}, {start.y:g}] is outside the arena "
+                f"(its walls, rooms and corridor span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})",
+            )
     return Arena(
         name,
         tuple(walls),
@@ -360,11 +399,7 @@ def parse_arena(text: str, path: str | Path | None = None) -> Arena:
 def load_arena(path: str | Path) -> Arena:
     """Read and parse an arena file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(p, f"cannot read arena file: {exc.strerror or exc}") from None
-    return parse_arena(text, p)
+    return parse_arena(read_text(p), p)
 
 
 def check_file(path: str | Path) -> str:

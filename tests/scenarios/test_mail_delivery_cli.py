@@ -50,11 +50,13 @@ def test_fault_from_the_command_line_exits_1_with_json_lines(tmp_path, capsys):
     assert len(unreachable) == 1 and "Blocked(doorb)" in unreachable[0]["reason"]
 
 
-def test_unknown_fault_is_bad_input(capsys):
-    rc = main(["run", str(MISSION), "--fault", "meteor", "--no-plots"])
+def test_unknown_fault_is_bad_input(tmp_path, capsys):
+    out = tmp_path / "run"
+    rc = main(["run", str(MISSION), "--fault", "meteor", "--no-plots", "--out", str(out)])
     err = capsys.readouterr().err
     assert rc == 2
     assert "unknown fault 'meteor'" in err and "Traceback" not in err
+    assert not out.exists()  # bad input writes nothing
 
 
 def test_bad_deliberation_section_is_reported_at_its_line(tmp_path, capsys):

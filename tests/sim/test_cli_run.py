@@ -12,6 +12,12 @@ from ddp.cli import main
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "example1"
 
 
+@pytest.fixture(autouse=True)
+def in_tmp_path(tmp_path, monkeypatch):
+    """A run without --out writes runs/ in the current directory: here, never the checkout."""
+    monkeypatch.chdir(tmp_path)
+
+
 @pytest.fixture
 def scenario(tmp_path):
     dst = tmp_path / "ex"

@@ -1,0 +1,235 @@
+"""Run directories as transactions: each run claims a directory of its own and locks it.
+
+- Without ``--out`` a run gets a new directory: ``runs/<scenario>-seed<N>``, or the first
+  free of ``…-2``, ``…-3``, … (``os.mkdir`` decides, so two runs never share one).
+- An explicit ``--out`` must not exist, or be empty; one that holds a run is refused
+  unless ``overwrite``, and then emptied only after the run's input was validated
+  (:func:`ddp.scenario.prepare` does that), never if it does not look like a run
+  directory (no ``run.json``, no lock file): ``--out ~ --overwrite`` empties nothing.
+- A lock (``fcntl.flock`` on ``.ddp-run.lock`` in the directory, released when the run
+  ends or its process dies) keeps a second run out while one is writing.
+- A claim whose run never started (bad input, Ctrl-C during assembly) is
+  :meth:`RunDirectory.abandon`-ed: what it created is removed again.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ddp.errors import InputError
+
+LOCK_NAME = ".ddp-run.lock"
+# what a run writes (a directory with only these and a lock file is a run cut short)
+RUN_FILES = frozenset(
+    {
+        "run.json",
+        "facts.jsonl",
+        "plan.jsonl",
+        "problem.pddl",
+        "activations.arrows",
+        "truth.arrows",
+        "activations.parquet",
+        "truth.parquet",
+        "activations.png",
+        "trajectory.png",
+        "trajectory.gif",
+    }
+)
+MAX_SUFFIX = 10_000  # runs/<name>-seed<N>-<k>: give up (an error) after this many
+
+
+def _error(path: Path | str, message: str) -> InputError:
+    return InputError(str(path) or "--out", f"run directory: {message}")
+
+
+def _os_reason(exc: OSError) -> str:
+    return exc.strerror or str(exc)
+
+
+@dataclass
+class RunDirectory:
+    """A claimed, locked run directory."""
+
+    path: Path
+    created: bool  # this claim made the directory (else it existed, empty or a run)
+    holds_run: bool = False  # it held an earlier run: ``clear`` before writing
+    made_parents: list[Path] = field(default_factory=list)  # deepest first
+    _fd: int | None = field(default=None, repr=False)
+
+    @property
+    def locked(self) -> bool:
+        return self._fd is not None
+
+    def clear(self) -> None:
+        """Remove the earlier run's files (everything but the lock); for ``overwrite``."""
+        for entry in os.scandir(self.path):
+            if entry.name == LOCK_NAME:
+                continue
+            try:
+                if entry.is_dir(follow_symlinks=False):
+                    shutil.rmtree(entry.path)
+                else:
+                    os.unlink(entry.path)
+            except OSError as exc:
+                raise _error(
+                    self.path, f"cannot remove '{entry.name}': {_os_reason(exc)}"
+                ) from None
+        self.holds_run = False
+
+    def release(self) -> None:
+        """Give up the lock (the directory and its files stay)."""
+        if self._fd is not None:
+            fd, self._fd = self._fd, None
+            with contextlib.suppress(OSError):
+                fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
+
+    def abandon(self) -> None:
+        """The run never started: remove what this claim created, then release."""
+        try:
+            if self.created:
+                shutil.rmtree(self.path, ignore_errors=True)
+            elif not self.holds_run:  # it was empty: empty it again
+                with contextlib.suppress(OSError):
+                    self.clear()
+                with contextlib.suppress(OSError):
+                    os.unlink(self.path / LOCK_NAME)
+            for parent in self.made_parents:
+                with contextlib.suppress(OSError):
+                    parent.rmdir()  # only if still empty
+        finally:
+            self.release()
+
+    def __del__(self) -> None:  # a claim dropped without release (e.g. a test's Parts)
+        self.release()
+
+
+def _make_parents(parent: Path) -> list[Path]:
+    """Create ``parent`` and its missing ancestors; the ones created, deepest first."""
+    missing = []
+    p = parent
+    while not p.exists() and p != p.parent:
+        missing.append(p)
+        p = p.parent
+    for p in reversed(missing):
+        try:
+            p.mkdir()
+        except FileExistsError:
+            if not p.is_dir():
+                raise _error(p, "exists and is not a directory") from None
+        except NotADirectoryError:
+            raise _error(p, "a part of the path is a file, not a directory") from None
+        except OSError as exc:
+            raise _error(p, f"cannot create: {_os_reason(exc)}") from None
+    return missing
+
+
+def _lock(path: Path) -> int | None:
+    """An exclusive lock on ``path``'s lock file; None if another run holds it."""
+    try:
+        fd = os.open(path / LOCK_NAME, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+    except OSError as exc:
+        raise _error(path, f"cannot write here: {_os_reason(exc)}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        return None
+    try:
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+    except OSError as exc:
+        os.close(fd)
+        raise _error(path, f"cannot write here: {_os_reason(exc)}") from None
+    return fd
+
+
+def _holder(path: Path) -> str:
+    try:
+        pid = (path / LOCK_NAME).read_text().strip()
+    except OSError:
+        return ""
+    return f" (pid {pid})" if pid.isdigit() else ""
+
+
+def _entries(path: Path) -> list[str]:
+    try:
+        return sorted(name for name in os.listdir(path) if name != LOCK_NAME)
+    except OSError as exc:
+        raise _error(path, f"cannot read: {_os_reason(exc)}") from None
+
+
+def claim_new(default: Path) -> RunDirectory:
+    """A new directory ``default``, else the first free ``default-2``, ``default-3``, …"""
+    made = _make_parents(default.parent)
+    for k in range(1, MAX_SUFFIX + 1):
+        candidate = default if k == 1 else default.with_name(f"{default.name}-{k}")
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise _error(candidate, f"cannot create: {_os_reason(exc)}") from None
+        fd = _lock(candidate)
+        if fd is None:  # another run took it over between mkdir and lock: next name
+            continue
+        return RunDirectory(candidate, created=True, made_parents=made, _fd=fd)
+    raise _error(default, f"{MAX_SUFFIX} run directories of this name exist; pass --out")
+
+
+def claim_named(out: Path | str, overwrite: bool = False) -> RunDirectory:
+    """``--out DIR``: new, empty, or (with ``overwrite``) a run directory to replace."""
+    if str(out).strip() == "":
+        raise _error("--out", "empty path; name a directory (or leave out --out)")
+    path = Path(out)
+    made: list[Path] = []
+    created = False
+    if path.exists() or path.is_symlink():
+        if not path.is_dir():
+            raise _error(path, "exists and is not a directory")
+    else:
+        made = _make_parents(path.parent)
+        try:
+            path.mkdir()
+            created = True
+        except FileExistsError:  # another run made it just now: claim it like any other
+            pass
+        except NotADirectoryError:
+            raise _error(path, "a part of the path is a file, not a directory") from None
+        except OSError as exc:
+            raise _error(path, f"cannot create: {_os_reason(exc)}") from None
+    had_lock = (path / LOCK_NAME).exists()  # a run wrote here before (maybe cut short)
+    fd = _lock(path)
+    if fd is None:
+        raise _error(path, f"in use by another run{_holder(path)}; choose another --out")
+    claim = RunDirectory(path, created=created, made_parents=made, _fd=fd)
+    entries = _entries(path)
+    if entries:
+        is_run = "run.json" in entries or (
+            had_lock and all(e in RUN_FILES or e.startswith(".") for e in entries)
+        )
+        if not overwrite or not is_run:
+            if not had_lock:  # leave the directory as it was
+                with contextlib.suppress(OSError):
+                    os.unlink(path / LOCK_NAME)
+            claim.release()
+        if not overwrite:
+            what = "holds a run" if is_run else f"is not empty ({', '.join(entries[:3])}, …)"
+            raise _error(path, f"{what}; pass --overwrite to replace it, or choose another --out")
+        if not is_run:
+            raise _error(
+                path, "is not a run directory (no run.json); --overwrite empties only runs"
+            )
+        claim.holds_run = True
+    return claim
+
+
+def claim(out: Path | str | None, default: Path, overwrite: bool = False) -> RunDirectory:
+    """The run directory of a run: ``out`` if given (see :func:`claim_named`), else a new
+    one named after ``default`` (see :func:`claim_new`)."""
+    return claim_new(default) if out is None else claim_named(out, overwrite)
