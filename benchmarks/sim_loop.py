@@ -1,9 +1,11 @@
 """Closed-loop speed: simulated seconds per wall second, and the cost of each phase per tick.
 
-    python benchmarks/sim_loop.py [--seconds 60] [--seed 0] [--no-recognition]
+    python benchmarks/sim_loop.py [--example example1|office|mail_delivery] [--seconds 60]
+        [--seed 0] [--no-recognition]
 
-Runs examples/example1 once (physics, laser/IR, DD engine, recorder, online recognition)
-with a wall clock around every phase, then measures the laser both ways (vectorized vs
+Runs an example (default examples/example1: physics, laser/IR, DD engine, recorder, online
+recognition; examples/office adds Monte Carlo localization and the executor) with a
+wall clock around every phase, then measures the laser both ways (vectorized vs
 one pymunk segment query per beam). Target: >= 200x real time (<= 125 us per tick).
 """
 
@@ -19,7 +21,7 @@ import numpy as np
 
 from ddp.scenario import build, load_scenario
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "example1"
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def laser_both_ways(world, n: int = 400) -> tuple[float, float]:
@@ -52,12 +54,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
+    ap.add_argument("--example", default="example1", help="a directory of examples/")
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-recognition", action="store_true")
     ap.add_argument("--repeat", type=int, default=3, help="runs; the fastest is reported")
     args = ap.parse_args()
-    scenario = load_scenario(EXAMPLE)
+    scenario = load_scenario(EXAMPLES / args.example)
     best = None
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(args.repeat):
@@ -76,7 +79,7 @@ def main() -> None:
         wall, result, parts = best
         ticks = result.ticks
         print(
-            f"closed loop, examples/example1, seed {args.seed}: {result.time_s:.1f} s simulated "
+            f"closed loop, examples/{args.example}, seed {args.seed}: {result.time_s:.1f} s simulated "
             f"in {wall:.2f} s wall = {result.time_s / wall:.0f}x real time "
             f"({wall / ticks * 1e6:.0f} us per tick, target <= 125; best of {args.repeat})"
         )

@@ -42,6 +42,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -128,11 +129,27 @@ class Arena:
     text: str = field(default="", repr=False)
 
     def region(self, x: float, y: float) -> str:
-        """The room containing (x, y), else ``"corridor"``."""
-        for room in self.rooms:
-            if point_in_polygon(x, y, room.polygon):
+        """The room containing (x, y), else ``"corridor"`` (asked every tick for the
+        ground truth: each room's bounding box is tried first)."""
+        for (x0, y0, x1, y1), room in self._room_bounds:
+            if x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(x, y, room.polygon):
                 return room.name
         return "corridor"
+
+    @cached_property
+    def _room_bounds(self) -> tuple[tuple[tuple[float, float, float, float], Room], ...]:
+        return tuple(
+            (
+                (
+                    min(p[0] for p in r.polygon),
+                    min(p[1] for p in r.polygon),
+                    max(p[0] for p in r.polygon),
+                    max(p[1] for p in r.polygon),
+                ),
+                r,
+            )
+            for r in self.rooms
+        )
 
     def start(self, name: str = "default") -> Start:
         for start in self.starts:

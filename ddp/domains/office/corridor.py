@@ -52,14 +52,17 @@ class RegionLocalizer:
         self.openings = None if openings is None else [tuple(map(tuple, s)) for s in openings]
         self.inside: bool | None = None  # unknown until the first pose
         xs, ys = [p[0] for p in self.polygon], [p[1] for p in self.polygon]
+        self.bounds = (min(xs), min(ys), max(xs), max(ys))
         self.box = (min(xs) + margin_m, min(ys) + margin_m, max(xs) - margin_m, max(ys) - margin_m)
+
+    def _inside(self, x: float, y: float) -> bool:
+        x0, y0, x1, y1 = self.bounds  # cheap first: most regions are far from the robot
+        return x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(x, y, self.polygon)
 
     def _well_inside(self, x: float, y: float) -> bool:
         m = self.margin_m
         if self.openings is not None:
-            return point_in_polygon(x, y, self.polygon) and all(
-                segment_distance(x, y, s) >= m for s in self.openings
-            )
+            return self._inside(x, y) and all(segment_distance(x, y, s) >= m for s in self.openings)
         x0, y0, x1, y1 = self.box
         if not (x0 <= x <= x1 and y0 <= y <= y1):  # cheap: outside the shrunk bounding box
             return False
@@ -68,11 +71,8 @@ class RegionLocalizer:
 
     def update(self, pose_world: Sequence[float]) -> bool:
         x, y = float(pose_world[0]), float(pose_world[1])
-        if self.inside is None:
-            self.inside = point_in_polygon(x, y, self.polygon)
-            return False
-        if self.inside:
-            self.inside = point_in_polygon(x, y, self.polygon)
+        if self.inside is None or self.inside:
+            self.inside = self._inside(x, y)
             return False
         if self._well_inside(x, y):
             self.inside = True

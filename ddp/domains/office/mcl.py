@@ -96,12 +96,22 @@ class LikelihoodField:
 
     def distance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Distance to the nearest surface at each point (``cap_m`` off the grid)."""
-        i = ((y - self.y0) / self.resolution_m).astype(np.intp)
-        j = ((x - self.x0) / self.resolution_m).astype(np.intp)
-        inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
-        out = np.full(x.shape, self.cap_m)
-        out[inside] = self.grid[i[inside], j[inside]]
-        return out
+        return self.lookup(self.padded(self.grid, self.cap_m), x, y)
+
+    @staticmethod
+    def padded(values: np.ndarray, outside: float) -> np.ndarray:
+        """``values`` (one per cell) with a border of ``outside``, flattened for
+        :meth:`lookup`: so that a lookup needs no mask for points off the grid."""
+        return np.pad(values, 1, constant_values=outside).ravel()
+
+    def lookup(self, padded: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """The cell value at each point, from a :meth:`padded` grid (its border off the
+        grid; indices truncate toward zero, as the cells are counted from ``x0, y0``)."""
+        i = ((y - self.y0) / self.resolution_m).astype(np.intp) + 1
+        j = ((x - self.x0) / self.resolution_m).astype(np.intp) + 1
+        np.clip(i, 0, self.ny + 1, out=i)
+        np.clip(j, 0, self.nx + 1, out=j)
+        return padded[i * (self.nx + 2) + j]
 
 
 class MonteCarloLocalizer:
@@ -142,6 +152,10 @@ class MonteCarloLocalizer:
         self.max_m = laser_range_m - 0.05
         self.inv_2s2 = 1.0 / (2.0 * sigma_hit_m * sigma_hit_m)
         self.z_hit, self.z_rand = 1.0 - z_rand, z_rand
+        # the beam model's log-likelihood of each cell's distance, computed once (a scan
+        # then costs a lookup per end point, no exp or log)
+        off_grid = float(self._log_likelihood(np.array(field.cap_m)))
+        self._loglike = LikelihoodField.padded(self._log_likelihood(field.grid), off_grid)
         self._odom: tuple[float, float, float] | None = None
         self._moved = (0.0, 0.0)  # distance, turn since the last sensor update
         self.estimate = self._filtered = (x, y, a)  # the estimate at the last scan
@@ -194,6 +208,10 @@ class MonteCarloLocalizer:
         self.y += s * f + c * lat
         self.a += turn * self.k_turn - self.drift * dist + s_rot * rng.standard_normal(n)
 
+    def _log_likelihood(self, d: np.ndarray) -> np.ndarray:
+        """log(z_hit N(d; 0, sigma) + z_rand) of a distance to the map, unnormalized."""
+        return np.log(self.z_hit * np.exp(-d * d * self.inv_2s2) + self.z_rand)
+
     def _sense(self, ranges: np.ndarray) -> None:
         hit = ranges < self.max_m
         if hit.sum() < 4:
@@ -204,8 +222,7 @@ class MonteCarloLocalizer:
         c, s = np.cos(self.a)[:, None], np.sin(self.a)[:, None]
         wx = self.x[:, None] + c * bx - s * by
         wy = self.y[:, None] + s * bx + c * by
-        d = self.field.distance(wx, wy)
-        like = np.log(self.z_hit * np.exp(-d * d * self.inv_2s2) + self.z_rand).sum(axis=1)
+        like = self.field.lookup(self._loglike, wx, wy).sum(axis=1)
         logw = np.log(self.w + 1e-300) + like
         logw -= logw.max()
         w = np.exp(logw)

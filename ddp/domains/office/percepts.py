@@ -49,6 +49,7 @@ class OfficeParams:
     circling_window_s: float = 40.0  # circling: a long path that got nowhere
     circling_m: float = 1.0
     circling_path_m: float = 5.0
+    escape_hold_s: float = 6.0  # the escape direction is computed this long after stuck
 
 
 def _slice(mask: np.ndarray) -> slice:
@@ -167,6 +168,10 @@ class OfficePerception:
         self._circling = Progress(self.params.circling_window_s, 1.0, dt_s)
         self._near = Smooth(0.2, dt_s)
         self._passed = SeenWithin(self.params.door_passed_hold_s, dt_s)
+        # the escape direction is needed only while TimeOut is up: from the first stuck
+        # tick until well after the last (TimeOut falls below one half about 1.5 s after)
+        self._stuck_lately = SeenWithin(self.params.escape_hold_s, dt_s)
+        self._escaping = False
         self.door: TrackedDoor | None = None
         self.passed_doors: list[tuple[float, float, int]] = []
         self._wander = 0.0
@@ -232,6 +237,7 @@ class OfficePerception:
             c.update(ox, oy) and c.displacement_m < q.circling_m and c.path_m > q.circling_path_m
         )
         p.stuck = 1.0 if still or pressed or circling else 0.0
+        self._escaping = self._stuck_lately.update(p.stuck > 0.0)
         return p
 
     def _laser_features(
@@ -255,7 +261,11 @@ class OfficePerception:
         ahead = float(rng_m[self.ahead].min())
         corr = lat_l + lat_r < q.corridor_max_width_m and ahead > 1.2
         openings = self._detect(rng_m, px + self.spec.laser_x_m, py)
-        open_dir, open_free = self._escape_direction(px + self.spec.laser_x_m, py)
+        open_dir, open_free = (
+            self._escape_direction(px + self.spec.laser_x_m, py)
+            if self._escaping
+            else (0.0, math.inf)  # not stuck lately: nobody asks (AvoidColl's escape)
+        )
         avoid = max(-1.2, min(1.2, avoid))
         return front, avoid, corr, openings, open_dir, open_free, lat_l, lat_r
 

@@ -95,13 +95,15 @@ def test_the_escape_direction_is_not_a_gap_narrower_than_the_robot():
     # facing the 0.25 m gap in the corridor's west wall (y 3.0-3.25) from 0.5 m: the laser
     # sees far through it, but the robot (0.35 m wide) does not fit; along the corridor
     # (north or south) a swath as wide as the robot is free for more than 2 m
-    _, p = perceive_at(0.5, 3.125, heading_deg=180.0, ticks=8)
+    _, p = perceive_at(0.5, 3.125, heading_deg=180.0, ticks=400)  # 10 s: stuck
+    assert p.stuck
     assert abs(p.open_dir) >= math.radians(60)
     assert p.open_free_m >= 1.5
 
 
 def test_the_escape_direction_is_straight_ahead_when_the_corridor_is_open():
-    _, p = perceive_at(1.1, 1.0, heading_deg=90.0, ticks=8)
+    _, p = perceive_at(1.1, 1.0, heading_deg=90.0, ticks=400)
+    assert p.stuck
     assert abs(p.open_dir) <= math.radians(10) and p.open_free_m >= 1.9
 
 
