@@ -1,9 +1,13 @@
-"""PDDL planning through unified-planning: read, plan with any installed engine, validate.
+"""PDDL planning: read, plan with Fast Downward or any unified-planning engine, validate.
 
-The data flow is in the file list: ``pddl_files`` (read PDDL, errors with positions) →
-``planners`` (engines by name, timeouts, validation) → ``result`` (``PlanResult``);
-``state`` builds a problem from believed atoms (and a belief base from a problem). The
-office domain's problem generator is :mod:`ddp.domains.office.problems`.
+The data flow is in the file list. Files: ``sexpr`` → ``pddl_reader`` (DD&P's reader,
+errors that name the construct) → ``pddl_task`` (plain data) → ``fd_direct`` (Fast
+Downward on the files; ``fd_translate`` its translator) → ``simulator`` (the validator,
+the plan's cost). unified-planning problems: ``pddl_files`` (its reader, errors with
+positions) → ``planners`` (engines by name, timeouts, validation; ``fd_inprocess`` the
+fast replanning engine) → ``result`` (``PlanResult``); ``state`` builds a problem from
+believed atoms (and a belief base from a problem). The office domain's problem generator
+is :mod:`ddp.domains.office.problems`.
 
     from ddp.planning import plan, plan_problem
     result = plan("domains/pddl/office/domain.pddl", "domains/pddl/office/problems/office-5.pddl")
@@ -25,6 +29,8 @@ _LAZY = {
     "read_problem": "ddp.planning.pddl_files",
     "read_domain": "ddp.planning.pddl_files",
     "check_pddl": "ddp.planning.pddl_files",
+    "read_task": "ddp.planning.pddl_reader",
+    "check_plan": "ddp.planning.simulator",
     "with_initial_state": "ddp.planning.state",
     "goal_atoms": "ddp.planning.state",
     "initial_atoms": "ddp.planning.state",
@@ -34,6 +40,7 @@ _LAZY = {
 
 if TYPE_CHECKING:
     from ddp.planning.pddl_files import check_pddl, read_domain, read_problem  # noqa: F401
+    from ddp.planning.pddl_reader import read_task  # noqa: F401
     from ddp.planning.planners import (  # noqa: F401
         DEFAULT_PLANNER,
         UnknownPlanner,
@@ -43,6 +50,7 @@ if TYPE_CHECKING:
         validate,
     )
     from ddp.planning.result import PlanResult  # noqa: F401
+    from ddp.planning.simulator import check_plan  # noqa: F401
     from ddp.planning.state import (  # noqa: F401
         belief_base_for,
         goal_atoms,

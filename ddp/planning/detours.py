@@ -7,11 +7,16 @@ schema: one whose every effect is covered by an unconditional universal effect o
 same fluent (``forall (?o) (not (close-to ?o))``), and whose precondition does not read
 those fluents. The shortened plan is validated like any other; if it fails, the
 planner's plan is kept.
+
+``without_detours`` works on unified-planning plans, ``drop_detours`` on plans in PDDL
+syntax for a task of DD&P's own reader (``ddp plan``'s direct path).
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+from ddp.planning import pddl_task as pt
 
 
 def _fluent_names(node: Any) -> set[str]:
@@ -63,3 +68,57 @@ def without_detours(plan: Any) -> Any:
     from unified_planning.plans import SequentialPlan
 
     return SequentialPlan(keep)
+
+
+def _task_self_overwriting(action: pt.Action) -> bool:
+    """``self_overwriting`` for an action of DD&P's own reader."""
+    effects: list[pt.Effect] = []
+    stack: list[pt.Effect] = [action.effect]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, pt.AndEffect):
+            stack.extend(node.args)
+        else:
+            effects.append(node)
+    covered, touched = set(), set()
+    for effect in effects:
+        if isinstance(effect, pt.ForallEffect) and isinstance(effect.body, pt.Literal):
+            names = {p.name for p in effect.params}
+            atom = effect.body.atom
+            touched.add(atom.pred)
+            if all(a in names for a in atom.args):
+                covered.add(atom.pred)
+        elif isinstance(effect, pt.Literal):
+            touched.add(effect.atom.pred)
+        else:  # conditional, nested or cost effects: not this pattern
+            return False
+    return bool(touched) and touched <= covered and not (_reads(action.precondition) & touched)
+
+
+def _reads(cond: pt.Condition) -> set[str]:
+    if isinstance(cond, pt.Atom):
+        return {cond.pred}
+    if isinstance(cond, pt.Not):
+        return _reads(cond.arg)
+    if isinstance(cond, pt.And | pt.Or):
+        return set().union(*(_reads(a) for a in cond.args))
+    if isinstance(cond, pt.Imply):
+        return _reads(cond.premise) | _reads(cond.conclusion)
+    if isinstance(cond, pt.Quantified):
+        return _reads(cond.body)
+    return set()
+
+
+def drop_detours(task: pt.Task, actions: list[str]) -> list[str]:
+    """``actions`` (PDDL syntax) minus each one the next (same self-overwriting schema) makes
+    pointless."""
+    names = [a.strip("() ").split()[0].lower() if a.strip("() ") else "" for a in actions]
+    keep = []
+    for index, text in enumerate(actions):
+        name = names[index]
+        following = names[index + 1] if index + 1 < len(names) else None
+        action = task.actions.get(name)
+        if following == name and action is not None and _task_self_overwriting(action):
+            continue
+        keep.append(text)
+    return keep

@@ -148,6 +148,9 @@ def _find_word(path: Path, word: str) -> tuple[int, int]:
 def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
     """Validate a PDDL domain or problem file; a one-line summary, ``InputError`` if bad.
 
+    The check is DD&P's own reader (``pddl_reader``: the language Fast Downward reads,
+    errors that name the construct, no unified-planning import).
+
     A problem is checked against ``domain``, or else the ``domain.pddl`` in its folder or
     the folder above (the layout of ``domains/pddl/NAME/``), or else the domain that a
     scenario ``*.toml`` next to it names for it (``[deliberation] problem``, ``domain``).
@@ -160,11 +163,11 @@ def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
     if re.search(r"\(\s*domain\s", _strip_comments(head), re.IGNORECASE) and not re.search(
         r"\(\s*problem\s", _strip_comments(head), re.IGNORECASE
     ):
-        parsed = read_domain(path)
-        return (
-            f"ok (PDDL domain {parsed.name}: {len(parsed.actions)} actions, "
-            f"{len(parsed.fluents)} predicates)"
-        )
+        from ddp.planning.pddl_reader import read_domain_file
+
+        parsed = read_domain_file(path)
+        predicates = len(parsed.predicates) - 1  # not the built-in '='
+        return f"ok (PDDL domain {parsed.name}: {len(parsed.actions)} actions, {predicates} predicates)"
     if domain is None:
         for candidate in (path.parent / "domain.pddl", path.parent.parent / "domain.pddl"):
             if candidate.is_file() and candidate != path:
@@ -178,8 +181,12 @@ def check_pddl(path: str | Path, domain: str | Path | None = None) -> str:
                 "a PDDL problem: no domain.pddl found next to it or above, "
                 "and no scenario next to it names its domain",
             )
-    parsed = read_problem(domain, path)
-    return f"ok (PDDL problem {parsed.name}: {len(parsed.all_objects)} objects, domain {domain})"
+    from ddp.planning.pddl_reader import read_task
+
+    task = read_task(domain, path)
+    return (
+        f"ok (PDDL problem {task.problem_name}: {len(task.object_types)} objects, domain {domain})"
+    )
 
 
 def _scenario_domain(problem: Path) -> Path | None:

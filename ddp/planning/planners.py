@@ -1,12 +1,21 @@
-"""Calling off-the-shelf planners through unified-planning, validating every plan.
+"""Planning for PDDL files and for unified-planning problems, validating every plan.
 
-Any one-shot planner unified-planning finds can be named (``fast-downward`` by default,
-``pyperplan``, ...). Planners that cannot handle universal effects or negative
-preconditions get the problem compiled by unified-planning first and the plan mapped back. Planners without a timeout
-of their own (pyperplan runs in-process) are run in a forked child that is killed at the
-deadline. Detours (a move the next move makes pointless) are dropped. Every plan is
-checked by unified-planning's ``PlanValidator`` against the original problem before it
-is returned.
+``plan(domain, problem)`` on files reads them with DD&P's own reader (``pddl_reader``:
+located errors, no unified-planning import). Fast Downward (``fast-downward``, the
+default; ``fast-downward-opt``) then gets the files directly (``fd_direct``), as its own
+driver would. Any other engine (``pyperplan``, ...) goes through unified-planning as
+before; where unified-planning cannot read the files, the result's ``note`` says so and
+Fast Downward gets them directly. Every plan for files is validated by simulating it
+on the task (``simulator``), which also gives its cost.
+
+``plan_problem(problem)`` plans for a unified-planning problem (the belief base's state
+when replanning), with any one-shot planner unified-planning finds; ``fast-downward``
+runs there as ``fast-downward-inprocess`` (same planner and configuration, translator in
+this process: the fastest path). Planners that cannot handle universal effects or
+negative preconditions get the problem compiled by unified-planning first and the plan
+mapped back. Planners without a timeout of their own (pyperplan runs in-process) are run
+in a forked child that is killed at the deadline. Detours (a move the next move makes
+pointless) are dropped. Every plan is checked by unified-planning's ``PlanValidator``.
 
 Failures of the planner are results (``PlanResult`` with status ``error``, ``unsupported``,
 ...), never exceptions: ``_solve`` is the one place that turns whatever an engine raises
@@ -25,16 +34,21 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ddp.errors import DDPError
-from ddp.planning.detours import without_detours
+from ddp.errors import DDPError, InputError
+from ddp.planning.detours import drop_detours, without_detours
 from ddp.planning.pddl_files import quiet_environment, read_problem
-from ddp.planning.result import PlanResult, PlanStatus
+from ddp.planning.result import PlanResult, PlanStatus, Timings
+
+if TYPE_CHECKING:
+    from ddp.planning.pddl_task import Task
 
 if TYPE_CHECKING:
     import unified_planning.model as up_model
     import unified_planning.plans as up_plans
 
 DEFAULT_PLANNER = "fast-downward"
+_RUN_AS = {"fast-downward": "fast-downward-inprocess"}
+"""Engines ``plan_problem`` runs under another name: the same planner, a faster way."""
 
 _engines: dict[str, Any] = {}
 _validators: dict[Any, Any] = {}
@@ -79,7 +93,82 @@ def plan(
     """
     if not isinstance(problem, (str, Path)):
         return plan_problem(problem, planner, timeout_s)
-    return plan_problem(read_problem(domain, problem), planner, timeout_s)
+    from ddp.planning.fd_direct import SEARCHES
+    from ddp.planning.pddl_reader import read_task
+
+    start = time.perf_counter()
+    task = read_task(domain, problem)
+    read_s = time.perf_counter() - start
+    if planner in SEARCHES:
+        return _plan_directly(task, domain, problem, planner, timeout_s, start, read_s)
+    _engine(planner)  # an unknown name is an error before anything else is read
+    try:
+        up_problem = read_problem(domain, problem)
+    except InputError as exc:
+        why = str(exc).replace("\n", " ")
+        note = (
+            f"unified-planning cannot read this task ({why}); Fast Downward gets the files directly"
+        )
+        read_s = time.perf_counter() - start  # both readers
+        return _plan_directly(
+            task, domain, problem, DEFAULT_PLANNER, timeout_s, start, read_s, note
+        )
+    read_s = time.perf_counter() - start
+    result = plan_problem(up_problem, planner, timeout_s)
+    search_s = time.perf_counter() - start - read_s
+    return _checked(task, result, start, Timings(read_s=read_s, search_s=search_s))
+
+
+def _plan_directly(
+    task: Task,
+    domain: str | Path,
+    problem: str | Path,
+    planner: str,
+    timeout_s: float | None,
+    start: float,
+    read_s: float,
+    note: str = "",
+) -> PlanResult:
+    from ddp.planning.fd_direct import run_fast_downward
+
+    run = run_fast_downward(domain, problem, planner, timeout_s)
+    timings = Timings(read_s=read_s, translate_s=run.translate_s, search_s=run.search_s)
+    result = PlanResult(run.status, planner, run.actions, 0.0, run.message, note=note)
+    return _checked(task, result, start, timings)
+
+
+def _checked(task: Task, result: PlanResult, start: float, timings: Timings) -> PlanResult:
+    """The result with its plan validated by simulation on ``task`` (detours dropped if the
+    shorter plan is valid too), its cost and its timings."""
+    from dataclasses import replace
+
+    from ddp.planning.simulator import check_plan
+
+    began = time.perf_counter()
+    actions, cost, status, message = result.actions, None, result.status, result.message
+    if result.solved:
+        verdict = check_plan(task, actions)
+        shorter = drop_detours(task, actions)
+        if verdict.valid and shorter != actions:
+            again = check_plan(task, shorter)
+            if again.valid:
+                actions, verdict = shorter, again
+        if verdict.valid:
+            cost = verdict.cost
+        else:
+            actions, status = [], PlanStatus.ERROR
+            message = f"plan failed validation: {verdict.reason}"
+    done = time.perf_counter()
+    timings = replace(timings, validate_s=done - began)
+    return replace(
+        result,
+        status=status,
+        actions=actions,
+        message=message,
+        cost=cost,
+        seconds=done - start,
+        timings=timings,
+    )
 
 
 def plan_problem(
@@ -181,7 +270,7 @@ def _engine(name: str) -> Any:
         raise UnknownPlanner(name, names)
     from unified_planning.shortcuts import OneshotPlanner
 
-    engine = OneshotPlanner(name=name)
+    engine = OneshotPlanner(name=_RUN_AS.get(name, name))
     engine.skip_checks = True  # plan_problem checks support itself (no warnings on stderr)
     _private_sas_file(engine)
     _engines[name] = engine

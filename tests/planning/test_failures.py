@@ -18,7 +18,7 @@ from unified_planning.shortcuts import get_environment
 
 from ddp.cli import main
 from ddp.errors import InputError
-from ddp.planning import list_planners, plan, read_problem, validate
+from ddp.planning import fd_direct, list_planners, plan, plan_problem, read_problem, validate
 from ddp.planning import planners as planners_module
 from ddp.planning.fd_inprocess import TRANSLATE_CRITICAL_ERROR, _exit_code
 from ddp.planning.planners import PlanTextError, plan_from_pddl
@@ -63,11 +63,13 @@ def test_a_bug_in_the_reader_is_not_malformed_pddl(tmp_path, monkeypatch, bug):
     assert info.value is bug
 
 
-def test_a_bug_in_the_reader_is_a_traceback_not_exit_2(tmp_path, monkeypatch):
+def test_a_bug_in_the_reader_is_a_bug_not_exit_2(tmp_path, monkeypatch, capsys):
+    # pyperplan: a planner that plans through unified-planning's reader
     domain, problem = fresh_office(tmp_path)
     monkeypatch.setattr(PDDLReader, "parse_problem", raising(AttributeError("bug")))
-    with pytest.raises(AttributeError, match="bug"):
-        main(["plan", str(domain), str(problem)])
+    assert main(["plan", str(domain), str(problem), "--planner", "pyperplan"]) == 3
+    err = capsys.readouterr().err
+    assert "internal error" in err and "AttributeError: bug" in err
 
 
 def test_a_real_syntax_error_is_file_line_col_and_exit_2(tmp_path, capsys):
@@ -76,7 +78,7 @@ def test_a_real_syntax_error_is_file_line_col_and_exit_2(tmp_path, capsys):
     bad.write_text(SYNTAX_ERROR)
     assert main(["plan", str(domain), str(bad)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"{bad}:4:21: PDDL syntax: Expected ')'"), err
+    assert err.startswith(f"{bad}:4:21: missing ')' at the end of the file: the '(' at 1:1"), err
     assert "Traceback" not in err
 
 
@@ -186,10 +188,18 @@ def test_docs_list_the_installed_planners():
 
 
 def test_a_planner_that_raises_is_an_error_result(monkeypatch):
+    problem = read_problem(*IPC["blocks"])
     monkeypatch.setattr(PDDLPlanner, "_solve", raising(OSError("no such binary")))
-    result = plan(*IPC["blocks"])
+    result = plan_problem(problem, "fast-downward")
     assert result.status is PlanStatus.ERROR and not result.actions
     assert result.message == "planner failed: OSError: no such binary"
+
+
+def test_a_search_binary_that_cannot_run_is_an_error_result(monkeypatch, tmp_path):
+    monkeypatch.setattr(fd_direct, "SEARCH_BINARY", tmp_path / "no-such-binary")
+    result = plan(*IPC["blocks"])
+    assert result.status is PlanStatus.ERROR and not result.actions
+    assert "cannot run the search" in result.message and "no-such-binary" in result.message
 
 
 # the in-process translator
@@ -209,14 +219,20 @@ def test_translator_exit_codes():
     ids=["SystemExit", "ParseError"],
 )
 def test_a_translator_that_rejects_the_task_is_an_error_not_unsolvable(monkeypatch, failure):
+    problem = read_problem(*IPC["blocks"])
     monkeypatch.setattr(fd_translator, "main", raising(failure))
-    result = plan(*IPC["blocks"], planner="fast-downward-inprocess")
+    result = plan_problem(problem, planner="fast-downward-inprocess")
     assert result.status is PlanStatus.ERROR, result
     assert "INTERNAL_ERROR" in result.message and f"translator failed: {failure}" in result.message
+    # the same on the direct path (translator in a forked child of this process)
+    direct = plan(*IPC["blocks"])
+    assert direct.status is PlanStatus.ERROR, direct
+    assert f"translator: {failure}" in direct.message
 
 
 def test_a_translator_crash_is_an_error_naming_it(monkeypatch):
+    problem = read_problem(*UNSOLVABLE)
     monkeypatch.setattr(fd_translator, "main", raising(RuntimeError("bug in translator")))
-    result = plan(*UNSOLVABLE, planner="fast-downward-inprocess")
-    assert result.status is PlanStatus.ERROR
-    assert "RuntimeError: bug in translator" in result.message
+    for result in (plan_problem(problem, "fast-downward-inprocess"), plan(*UNSOLVABLE)):
+        assert result.status is PlanStatus.ERROR
+        assert "RuntimeError: bug in translator" in result.message

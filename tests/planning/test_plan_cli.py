@@ -69,7 +69,7 @@ BAD_PROBLEMS = {
         "(define (problem x) (:domain office)\n (:objects a - room)\n"
         " (:init (in-corridor) (foo a))\n (:goal (in-room a)))",
         3,
-        23,
+        24,
     ),
     "undefined object": (
         "(define (problem x) (:domain office)\n (:objects a - room)\n (:init (in-corridor))\n"

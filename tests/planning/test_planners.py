@@ -150,7 +150,8 @@ def test_malformed_problem_raises_input_error_with_position(tmp_path):
     )
     with pytest.raises(InputError) as info:
         plan(OFFICE_DOMAIN, bad)
-    assert (info.value.path, info.value.line, info.value.col) == (bad, 3, 23)
+    assert (info.value.path, info.value.line, info.value.col) == (bad, 3, 24)
+    assert info.value.message == "unknown predicate 'foo'"
 
 
 def test_check_pddl_finds_the_domain_of_a_problem(tmp_path):
@@ -195,10 +196,23 @@ def test_in_process_fast_downward_solves_ipc_domains(name):
     assert independently_valid(domain, problem, result.actions)
 
 
-def test_in_process_fast_downward_same_plans_as_fast_downward():
+def test_replanning_with_fast_downward_translates_in_this_process(monkeypatch):
+    # the executor's default planner name takes the fastest path: the translator runs in
+    # this process (fd_inprocess), not in FD's driver's subprocesses
+    from ddp.planning import fd_inprocess
+
+    calls, original = [], fd_inprocess.translate
+
+    def spy(*args):
+        calls.append(args)
+        return original(*args)
+
+    monkeypatch.setattr(fd_inprocess, "translate", spy)
     problem = read_problem(OFFICE_DOMAIN, office_problem_file(20))
-    ours = plan_problem(problem, "fast-downward-inprocess")
-    assert ours.solved and ours.actions == plan_problem(problem, "fast-downward").actions
+    default = plan_problem(problem, "fast-downward")
+    assert default.solved and default.planner == "fast-downward" and len(calls) == 1
+    named = plan_problem(problem, "fast-downward-inprocess")
+    assert named.actions == default.actions and len(calls) == 2
 
 
 def test_in_process_fast_downward_unsolvable_and_timeout():
