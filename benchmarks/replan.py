@@ -52,9 +52,7 @@ def measure(rooms: int, planner: str, repeat: int) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=10)
-    parser.add_argument(
-        "--planner", nargs="*", default=["fast-downward", "fast-downward-inprocess", "pyperplan"]
-    )
+    parser.add_argument("--planner", nargs="*", default=["fast-downward", "pyperplan"])
     args = parser.parse_args()
     print(
         f"{'planner':<24} {'rooms':>5} {'state ms':>9} {'median ms':>10} {'max ms':>8} {'steps':>6}"
