@@ -43,6 +43,10 @@ class InputError(DDPError):
             text = f"column '{self.column}': {text}"
         return f"{where}:{self.line}:{self.col}: {text}"
 
+    def __reduce__(self) -> tuple:
+        # picklable with its fields (a worker process or a Ray task sends it back)
+        return (type(self), (self.path, self.message, self.line, self.col, self.column))
+
 
 class NoResult(DDPError):
     """A well-formed request that yields nothing (unsolvable, timed out, goal not reached)."""
@@ -76,6 +80,9 @@ class OutputError(DDPError):
     def __str__(self) -> str:
         where = f" {self.path}" if self.path not in (None, "") else ""
         return f"cannot write{where}: {self.reason}" + (f"; {self.kept}" if self.kept else "")
+
+    def __reduce__(self) -> tuple:
+        return (type(self), (self.path, self.reason, self.kept))
 
     @classmethod
     def from_os_error(

@@ -352,6 +352,7 @@ class OfficePerception:
                 )
             ):
                 self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
+                self._abeam.value = False  # a new door: not on a level with it yet
         door = self.door
         memory = round(q.door_memory_s / self.dt_s)
         if door is not None and self.tick - door.last_seen_tick > memory:
