@@ -131,6 +131,10 @@ class MonteCarloLocalizer:
         z_rand: float = 0.15,
         start_sigma: tuple[float, float] = (0.05, 0.03),
         calibration_sigma: tuple[float, float, float] = (0.12, 0.08, 0.08),
+        lost_below: float = -0.6,
+        lost_after: int = 3,
+        recovery_fraction: float = 0.25,
+        recovery_sigma: tuple[float, float] = (0.3, 0.25),
     ) -> None:
         self.field = field
         self.rng = np.random.default_rng([seed, 23])
@@ -160,6 +164,18 @@ class MonteCarloLocalizer:
         self._moved = (0.0, 0.0)  # distance, turn since the last sensor update
         self.estimate = self._filtered = (x, y, a)  # the estimate at the last scan
         self.updates = 0
+        # lost: even the best particle explains the scan poorly (mean log-likelihood per
+        # beam below ``lost_below``, where a matching scan scores about -0.1 and one off by
+        # a metre about -1.5) for ``lost_after`` scans; then a share of the particles is
+        # drawn anew around the estimate (e.g. after a slip against a wall that the wheels
+        # did not measure), so that the filter can find the pose again
+        self.lost_below = lost_below
+        self.lost_after = lost_after
+        self.recovery_fraction = recovery_fraction
+        self.recovery_sigma = recovery_sigma
+        self.fit = 0.0  # the best particle's mean log-likelihood per beam, last scan
+        self._poor = 0
+        self.recoveries = 0
 
     def update(
         self, odom: Sequence[float], laser_m: np.ndarray | None
@@ -223,6 +239,7 @@ class MonteCarloLocalizer:
         wx = self.x[:, None] + c * bx - s * by
         wy = self.y[:, None] + s * bx + c * by
         like = self.field.lookup(self._loglike, wx, wy).sum(axis=1)
+        self.fit = float(like.max()) / len(r)
         logw = np.log(self.w + 1e-300) + like
         logw -= logw.max()
         w = np.exp(logw)
@@ -230,6 +247,25 @@ class MonteCarloLocalizer:
         self.updates += 1
         if 1.0 / float(self.w @ self.w) < self.n / 2:
             self._resample()
+        self._poor = self._poor + 1 if self.fit < self.lost_below else 0
+        if self._poor >= self.lost_after:
+            self._recover()
+            self._poor = 0
+
+    def _recover(self) -> None:
+        """Draw ``recovery_fraction`` of the particles anew around the weighted mean
+        (weights equal again): the next scans weigh them against the rest."""
+        n, rng, w = self.n, self.rng, self.w
+        k = max(1, round(self.recovery_fraction * n))
+        idx = rng.choice(n, size=k, replace=False)
+        ex, ey = float(w @ self.x), float(w @ self.y)
+        ea = math.atan2(float(w @ np.sin(self.a)), float(w @ np.cos(self.a)))
+        s_xy, s_a = self.recovery_sigma
+        self.x[idx] = ex + s_xy * rng.standard_normal(k)
+        self.y[idx] = ey + s_xy * rng.standard_normal(k)
+        self.a[idx] = ea + s_a * rng.standard_normal(k)
+        self.w = np.full(n, 1.0 / n)
+        self.recoveries += 1
 
     def _resample(self) -> None:
         """Low-variance resampling (one random offset, evenly spaced pointers)."""
