@@ -9,6 +9,15 @@ import click
 from ddp.cli._options import log_and_chronicles
 
 
+def _log_or_run(command):
+    """``LOG`` as a file or a run directory (the shared option takes files only)."""
+    for param in command.params:
+        if param.name == "log":
+            param.type = click.Path()
+    return command
+
+
+@_log_or_run
 @click.command(name="qa")
 @log_and_chronicles(
     required=False,
@@ -18,26 +27,44 @@ from ddp.cli._options import log_and_chronicles
 @click.option(
     "--asp", "as_asp", is_flag=True, help="Print the ASP facts the recognizer gives clingo."
 )
-def qa(log: str, chronicle_files: tuple[str, ...], as_json: bool, as_asp: bool) -> int:
+@click.option(
+    "--facts",
+    "facts_file",
+    type=click.Path(dir_okay=False),
+    help="With --asp: belief events (JSON lines) to include as fact intervals (default: a "
+    "run directory's facts.jsonl).",
+)
+def qa(
+    log: str,
+    chronicle_files: tuple[str, ...],
+    as_json: bool,
+    as_asp: bool,
+    facts_file: str | None = None,
+) -> int:
     """List each signal's valid H and L runs and its rising and falling edges.
 
     With --asp the output is the fact file for the program of `ddp compile`:
     `clingo program.lp facts.lp` then recognizes the chronicles.
     """
+    from ddp.cli.replay import belief_intervals, resolve_log
     from ddp.logio import read_log
     from ddp.recognizer.compiler import Channel
     from ddp.recognizer.language import SignalParams, load_chronicles
     from ddp.recognizer.matching import check_signals, qualitative_facts
     from ddp.recognizer.qualitative import LEVEL_NAMES, H, L, qualitative
 
-    activation_log = read_log(log)
+    log_path, facts_path = resolve_log(log, facts_file)
+    activation_log = read_log(log_path)
     dt = activation_log.dt_s
+    absences: dict = {}
     if chronicle_files:
         from ddp.recognizer.compiler import compile_chronicles
 
         chronicles = load_chronicles(chronicle_files)
         check_signals(chronicles, activation_log.signals, activation_log.path)
-        channels = list(compile_chronicles(chronicles, dt).channels)
+        program = compile_chronicles(chronicles, dt)
+        channels = list(program.channels)
+        absences = program.absences
     else:
         default = SignalParams().ticks(dt)
         channels = [Channel(s, s, default) for s in activation_log.signals]
@@ -46,10 +73,15 @@ def qa(log: str, chronicle_files: tuple[str, ...], as_json: bool, as_asp: bool) 
         for ch in channels
     }
     if as_asp:
+        facts = []
+        if facts_path is not None:
+            time0 = float(activation_log.frame.get_column("time")[0])
+            facts = belief_intervals(facts_path, time0, dt)
+        shown = json.dumps(str(log))  # one line, whatever the path holds
         click.echo(
-            f"% qualitative activations of {log}: {activation_log.n_ticks} ticks of {dt:g} s"
+            f"% qualitative activations of {shown}: {activation_log.n_ticks} ticks of {dt:g} s"
         )
-        click.echo(qualitative_facts(quals, activation_log.n_ticks), nl=False)
+        click.echo(qualitative_facts(quals, activation_log.n_ticks, facts, absences), nl=False)
         return 0
     time0 = float(activation_log.frame.get_column("time")[0])
 

@@ -1,21 +1,79 @@
-"""``ddp replay LOG --chronicles F...``: recognize chronicles on a logged activation history."""
+"""``ddp replay LOG --chronicles F...``: recognize chronicles on a logged activation history.
+
+``LOG`` may be a run directory: its ``activations.parquet`` is replayed with the belief
+facts of its ``facts.jsonl`` (read by :func:`ddp.beliefbase.runlog.fact_events`), at their
+times, as the live run gave them to the recognizer; ``--facts FILE`` takes them from any
+JSON-lines file of belief events.
+"""
 
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 import click
 
 from ddp.cli._options import log_and_chronicles
 
 
+def _log_or_run(command):
+    """``LOG`` as a file or a run directory (the shared option takes files only)."""
+    for param in command.params:
+        if param.name == "log":
+            param.type = click.Path()
+    return command
+
+
+def resolve_log(log: str, facts_file: str | None) -> tuple[Path, Path | None]:
+    """The log file and the facts file: a run directory gives its ``activations.parquet``
+    and, unless ``facts_file`` is given, its ``facts.jsonl`` (if there is one)."""
+    path = Path(log)
+    facts = Path(facts_file) if facts_file else None
+    if path.is_dir():
+        if facts is None and (path / "facts.jsonl").is_file():
+            facts = path / "facts.jsonl"
+        path = path / "activations.parquet"
+    return path, facts
+
+
+def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
+    """Fact intervals from belief events: an atom holds from the tick it was asserted or
+    accepted, up to the tick before it was retracted (as the live loop tells the online
+    recognizer). Other lines and events are skipped."""
+    from ddp.beliefbase.atoms import Atom
+    from ddp.beliefbase.records import BeliefEvent
+    from ddp.beliefbase.runlog import fact_events
+    from ddp.recognizer import FactInterval
+
+    opened: dict[tuple[str, tuple[str, ...]], int] = {}
+    out = []
+    for event in fact_events(facts_path):
+        tick = max(round((event.time - time0) / dt_s), 0)
+        atom = Atom.parse(event.fact)
+        key = (atom.predicate, tuple(atom.args))
+        if event.event in (BeliefEvent.ASSERTED, BeliefEvent.ACCEPTED):
+            opened.setdefault(key, tick)
+        elif event.event == BeliefEvent.RETRACTED and key in opened:
+            start = opened.pop(key)
+            out.append(FactInterval(*key, start, max(tick - 1, start)))
+    out += [FactInterval(*key, start, None) for key, start in opened.items()]
+    return out
+
+
+@_log_or_run
 @click.command(name="replay")
 @log_and_chronicles(
     required=True,
     help="Chronicle file (.chr); repeat for several.",
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object per occurrence and line.")
+@click.option(
+    "--facts",
+    "facts_file",
+    type=click.Path(dir_okay=False),
+    help="Belief events (JSON lines, as facts.jsonl) for the chronicles' holds statements.",
+)
 @click.option(
     "--online", is_flag=True, help="Feed the log one tick at a time to the online recognizer."
 )
@@ -26,9 +84,15 @@ from ddp.cli._options import log_and_chronicles
     help="Also draw the log and occurrences (PNG/SVG).",
 )
 def replay(
-    log: str, chronicle_files: tuple[str, ...], as_json: bool, online: bool, plot_path: str | None
+    log: str,
+    chronicle_files: tuple[str, ...],
+    as_json: bool,
+    facts_file: str | None,
+    online: bool,
+    plot_path: str | None,
 ) -> int:
-    """Recognize the chronicles of the .chr files on LOG (Parquet, Arrow IPC or CSV).
+    """Recognize the chronicles of the .chr files on LOG (Parquet, Arrow IPC or CSV, or a
+    run directory: its activations with the belief facts of its facts.jsonl).
 
     Prints a table of occurrences (chronicle, time, fact, witness), or with --json one
     object a line: {"chronicle", "tick", "time", "points", "fact": {"name", "tick",
@@ -41,9 +105,17 @@ def replay(
     from ddp.recognizer.matching import check_signals
 
     chronicles = load_chronicles(chronicle_files)
-    activation_log = read_log(log)
+    log_path, facts_path = resolve_log(log, facts_file)
+    activation_log = read_log(log_path)
     check_signals(chronicles, activation_log.signals, activation_log.path)
-    occs = _online(activation_log, chronicles) if online else _offline(activation_log, chronicles)
+    facts = []
+    if facts_path is not None:
+        time0 = float(activation_log.frame.get_column("time")[0])
+        facts = belief_intervals(facts_path, time0, activation_log.dt_s)
+    if online:
+        occs = _online(activation_log, chronicles, facts)
+    else:
+        occs = _offline(activation_log, chronicles, facts)
     if plot_path:
         from ddp.recognizer.plot import plot_activations
 
@@ -61,21 +133,21 @@ def replay(
     return 0
 
 
-def _offline(activation_log, chronicles) -> list:
+def _offline(activation_log, chronicles, facts=()) -> list:
     from rich.console import Console
 
     from ddp.recognizer import recognize
 
     console = Console(stderr=True)
     if not (sys.stderr.isatty() and activation_log.n_ticks > 100_000):
-        return recognize(activation_log, chronicles)
+        return recognize(activation_log, chronicles, facts)
     with console.status(
         f"recognizing {len(chronicles)} chronicles on {activation_log.n_ticks} ticks"
     ):
-        return recognize(activation_log, chronicles)
+        return recognize(activation_log, chronicles, facts)
 
 
-def _online(activation_log, chronicles) -> list:
+def _online(activation_log, chronicles, facts=()) -> list:
     import numpy as np
     from rich.console import Console
     from rich.progress import Progress
@@ -86,11 +158,21 @@ def _online(activation_log, chronicles) -> list:
     rows = np.column_stack([activation_log.values(s) for s in activation_log.signals])
     time0 = float(activation_log.frame.get_column("time")[0])
     found = []
+    starts: dict[int, list] = {}
+    ends: dict[int, list] = {}
+    for f in facts:
+        starts.setdefault(f.start_tick, []).append(f)
+        if f.end_tick is not None:
+            ends.setdefault(f.end_tick, []).append(f)
     show = sys.stderr.isatty() and len(rows) > 20_000
     with Progress(console=Console(stderr=True), disable=not show, transient=True) as progress:
         task = progress.add_task("replaying", total=len(rows))
         for i, row in enumerate(rows):
+            for f in starts.get(i, ()):
+                rec.assert_fact(f.predicate, f.args, i)
             found.extend(rec.push(row))
+            for f in ends.get(i, ()):
+                rec.retract_fact(f.predicate, f.args, i)
             if show and i % 2000 == 0:
                 progress.update(task, completed=i)
         found.extend(rec.finish())

@@ -18,6 +18,7 @@ reaches, and every point between in that edge's span.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from ddp.recognizer import asp_parts
 from ddp.recognizer.asp_parts import Instance, number, variable
@@ -25,7 +26,10 @@ from ddp.recognizer.language import Chronicle, ChronicleSet
 from ddp.recognizer.qualitative import TickParams
 
 # The interval families (program parts of asp/qualitative.lp), in the order they are loaded.
-FAMILIES = ("h", "l", "rs", "rl", "rh", "fs", "fh", "fl", "fact", "all")
+FAMILIES = ("h", "l", "rs", "rl", "rh", "fs", "fh", "fl", "nh", "nl", "nr", "nf", "fact", "all")
+# The family of an absence ``no K(S)``: the gaps between K's runs (hi, lo) or edges (rise,
+# fall; an edge counts at the tick it reaches its new level), as intervals.
+ABSENCE = {"hi": "nh", "lo": "nl", "rise": "nr", "fall": "nf"}
 
 
 @dataclass(frozen=True)
@@ -46,6 +50,7 @@ class CompiledChronicle:
     rules: str  # its generated rules, intersections joined through the bucket index
     direct_rules: str  # the same rules, intersections joined directly (small windows)
     families: frozenset[str]  # the interval families its points lie in
+    gaps: tuple[int, ...] = ()  # per step k -> k+1 the least p_k+1 - p_k (ticks)
 
     @property
     def name(self) -> str:
@@ -98,6 +103,18 @@ class Program:
         """The program as text, all in ``base``: run it with the facts of ``ddp qa --asp``."""
         return asp_parts.text(self.parts(unrolled)) + "\n" + self.generated(indexed=unrolled)
 
+    @cached_property
+    def absences(self) -> dict[str, frozenset[str]]:
+        """Per channel name the gap families (``nh``, ``nl``, ``nr``, ``nf``) its absences
+        use: the facts ``nohi`` … ``nofall`` the program needs."""
+        out: dict[str, set[str]] = {}
+        for cc in self.chronicles:
+            for g in cc.chronicle.gestalts:
+                for it in g.items:
+                    if it.negated:
+                        out.setdefault(cc.channels[it.signal].name, set()).add(ABSENCE[it.kind])
+        return {k: frozenset(v) for k, v in out.items()}
+
     def channel_names(self) -> dict[tuple[str, TickParams], str]:
         return {(ch.signal, ch.params): ch.name for ch in self.channels}
 
@@ -109,8 +126,12 @@ class Program:
 
 
 def q(text: str) -> str:
-    """An ASP string constant."""
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """An ASP string constant (backslash, quote and newline escaped as clingo reads them).
+
+    >>> print(q('a "b"\\nc'))
+    "a \\"b\\"\\nc"
+    """
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
 def channels_for(chronicles: ChronicleSet, dt_s: float) -> dict[tuple[str, TickParams], Channel]:
@@ -146,7 +167,11 @@ def reduce_gestalts(
         i, j = order[g.start], order[g.end]
         for it in g.items:
             s = it.signal
-            if it.kind in ("hi", "lo"):
+            if it.negated:  # every point from i to j in one gap, like hi
+                key = ABSENCE[it.kind]
+                for k in range(i, j + 1):
+                    unary[k][(s, key)] = None
+            elif it.kind in ("hi", "lo"):
                 key = "h" if it.kind == "hi" else "l"
                 for k in range(i, j + 1):
                     unary[k][(s, key)] = None
@@ -165,6 +190,7 @@ def reduce_gestalts(
 
 
 _FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
+_FAMILY_ORDER.update({"nh": 3, "nl": 3, "nr": 3, "nf": 3})
 # The unary kinds whose interval ids a pair key (signal, key) is read from.
 KEY_OF = {
     "h": "h",
@@ -175,6 +201,10 @@ KEY_OF = {
     "fs": "fs",
     "fh": "fs",
     "fl": "fs",
+    "nh": "nh",
+    "nl": "nl",
+    "nr": "nr",
+    "nf": "nf",
 }
 
 
@@ -197,7 +227,11 @@ def _compile_one(
         lines.append(f"%   [{g.start}, {g.end}] " + ", ".join(str(it) for it in g.items))
     for b in c.bounds:
         lines.append(f"%   within {b.end} - {b.start} <= {b.seconds:g}s")
+    for b in c.lower_bounds:
+        lines.append(f"%   within {b.seconds:g}s <= {b.end} - {b.start}")
     lines.append(f"last({name}, {len(c.points) - 1}).")
+    for k, g in enumerate(c.gaps(dt_s)):
+        lines.append(f"gap({name}, {k}, {g}).   % {c.points[k + 1]} - {c.points[k]} >= {g}")
     for i, j, d in bounds:
         lines.append(
             f"within({name}, {i}, {j}, {d}).   % {c.points[j]} - {c.points[i]} <= {d} ticks"
@@ -247,6 +281,7 @@ def _compile_one(
         "\n".join(indexed_lines) + "\n",
         "\n".join(direct_lines) + "\n",
         frozenset(families),
+        c.gaps(dt_s),
     )
 
 

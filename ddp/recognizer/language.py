@@ -20,7 +20,7 @@ from ddp.tomlfile import read_text
 
 KINDS = ("hi", "lo", "rise", "fall")
 PARAM_KEYS = ("hi", "lo", "tol", "min", "min_hi", "min_lo")
-_DURATION = re.compile(r"^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(s|ms)$")
+_DURATION = re.compile(r"^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?[ \t]*(s|ms)$")
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 # The longest duration (min=, within): with ticks of at least 1 ms (``ddp compile --dt``)
 # a duration in ticks, plus the tick it is counted from, stays inside clingo's 32-bit
@@ -52,13 +52,21 @@ class SignalParams:
 
 @dataclass(frozen=True)
 class Item:
-    """A qualitative activation of a gestalt: ``hi(S)``, ``lo(S)``, ``rise(S)``, ``fall(S)``."""
+    """A qualitative activation of a gestalt: ``hi(S)``, ``lo(S)``, ``rise(S)``, ``fall(S)``,
+    or its absence (``negated``): ``no hi(S)`` … ``no fall(S)`` (docs/chronicles.md).
+
+    >>> str(Item("rise", "X", negated=True))
+    'no rise(X)'
+    """
 
     kind: str
     signal: str
+    negated: bool = False
+    line: int = field(default=0, compare=False)
+    column: int = field(default=0, compare=False)
 
     def __str__(self) -> str:
-        return f"{self.kind}({self.signal})"
+        return f"{'no ' if self.negated else ''}{self.kind}({self.signal})"
 
 
 @dataclass(frozen=True)
@@ -72,11 +80,12 @@ class Gestalt:
 
 @dataclass(frozen=True)
 class Bound:
-    """``within end - start <= seconds``."""
+    """``within end - start <= seconds`` (``lower``: ``within seconds <= end - start``)."""
 
     start: str
     end: str
     seconds: float
+    lower: bool = False
 
     def ticks(self, dt_s: float) -> int:
         return round(self.seconds / dt_s)
@@ -102,12 +111,13 @@ class Chronicle:
     name: str
     points: tuple[str, ...]
     gestalts: tuple[Gestalt, ...]
-    bounds: tuple[Bound, ...] = ()
+    bounds: tuple[Bound, ...] = ()  # upper bounds
     fact: str = ""
     fact_args: tuple[str, ...] = ()
     fact_point: str | None = None
     trigger: Item | None = None
     holds: tuple[Holds, ...] = ()
+    lower_bounds: tuple[Bound, ...] = ()  # ``within D <= Pk+1 - Pk``: consecutive points
     params: dict[str, SignalParams] = field(default_factory=dict, compare=False)
     path: Path | None = field(default=None, compare=False)
     line: int = field(default=1, compare=False)
@@ -136,6 +146,16 @@ class Chronicle:
 
     def tick_params(self, signal: str, dt_s: float) -> TickParams:
         return self.params.get(signal, SignalParams()).ticks(dt_s)
+
+    def gaps(self, dt_s: float) -> tuple[int, ...]:
+        """Per step ``k -> k+1`` the least ``p_k+1 - p_k`` in ticks: 1 (the strict order)
+        unless a lower bound asks for more."""
+        order = {p: i for i, p in enumerate(self.points)}
+        out = [1] * (len(self.points) - 1)
+        for b in self.lower_bounds:
+            k = order[b.start]
+            out[k] = max(out[k], b.ticks(dt_s))
+        return tuple(out)
 
     def max_min_duration(self, dt_s: float) -> int:
         """The largest minimum run length (ticks) of the signals used: the online delay bound."""
@@ -398,7 +418,7 @@ class _Builder:
         name_tok, *body = node.children
         name = str(name_tok)
         points: tuple[str, ...] | None = None
-        gestalts, bounds, holds = [], [], []
+        gestalts, bounds, holds, lower_bounds = [], [], [], []
         fact, fact_args, fact_point, trigger = name, (), None, None
         fact_node = None
         for stmt in body:
@@ -441,14 +461,33 @@ class _Builder:
                 items_seen.update(its)
                 gestalts.append(Gestalt(a, b, its))
             elif kind == "within":
-                b_tok, a_tok, d_tok = stmt.children
+                sides = {c.data: c.children[0] for c in stmt.children if hasattr(c, "data")}
+                b_tok, a_tok = [c for c in stmt.children if not hasattr(c, "data")]
+                if not sides:
+                    raise self.err(
+                        f"within {b_tok} - {a_tok} needs a bound: 'within {b_tok} - {a_tok} "
+                        f"<= D', 'within D <= {b_tok} - {a_tok}' or both",
+                        stmt,
+                    )
                 a, b = point(a_tok), point(b_tok)
                 if order[a] >= order[b]:
                     raise self.err(
                         f"within {b} - {a} goes backwards: '{a}' must come before '{b}'", b_tok
                     )
-                seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
-                bounds.append(Bound(a, b, seconds))
+                if "upper" in sides:
+                    d_tok = sides["upper"]
+                    seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
+                    bounds.append(Bound(a, b, seconds))
+                if "lower" in sides:
+                    d_tok = sides["lower"]
+                    seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
+                    if order[b] != order[a] + 1:
+                        raise self.err(
+                            f"a lower bound relates consecutive points only: {a} and {b} are "
+                            f"not neighbours in 'points' (bound the steps between them instead)",
+                            d_tok,
+                        )
+                    lower_bounds.append(Bound(a, b, seconds, lower=True))
             elif kind == "trigger":
                 trigger = self.item(stmt.children[0])
                 trigger_node = stmt
@@ -494,6 +533,7 @@ class _Builder:
             fact_point=fact_point,
             trigger=trigger,
             holds=tuple(holds),
+            lower_bounds=tuple(lower_bounds),
             path=Path(self.path) if self.path is not None else None,
             line=name_tok.line,
         )
@@ -505,7 +545,15 @@ class _Builder:
                 f"unknown qualitative activation '{kind_tok}'; expected hi, lo, rise or fall",
                 kind_tok,
             )
-        return Item(str(kind_tok), str(sig_tok))
+        if str(sig_tok) == "time":
+            raise self.err(
+                "'time' is the log's clock, not a signal: a gestalt names an activation "
+                "column (a behavior or sensor filter)",
+                sig_tok,
+            )
+        return Item(
+            str(kind_tok), str(sig_tok), node.data == "noitem", sig_tok.line, sig_tok.column
+        )
 
     def args(self, node) -> tuple[str, ...]:
         return tuple(str(t.children[0]) for t in node.children)

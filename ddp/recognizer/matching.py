@@ -35,12 +35,13 @@ def check_signals(chronicles: ChronicleSet, columns: list[str], path=None) -> No
     for c in chronicles:
         for s in c.signals:
             if s not in columns:
+                item = next(it for g in c.gestalts for it in g.items if it.signal == s)
                 raise InputError(
                     c.path,
                     f"chronicle '{c.name}' uses signal '{s}', which the log "
                     f"{'' if path is None else str(path) + ' '}lacks; it has: {', '.join(columns) or 'no signals'}",
-                    c.line,
-                    1,
+                    item.line or c.line,
+                    item.column or 1,
                 )
 
 
@@ -84,18 +85,49 @@ class ChannelFacts:
     def n_runs(self) -> int:
         return len(self.hi) + len(self.lo)
 
+    def gaps(self, family: str, n_ticks: int) -> list[tuple[int, int, int]]:
+        """``(id, start, end)`` of the gaps of an absence family over ticks ``0..n_ticks-1``:
+        ``nh``/``nl`` the ticks outside every valid H/L run, ``nr``/``nf`` the ticks
+        between the ticks where rising/falling edges reach their new level (``T2``).
+
+        >>> ChannelFacts([(1, 3, 5)], [], [(0, 0, 1, 3, 5)], []).gaps("nh", 9)
+        [(0, 0, 2), (1, 6, 8)]
+        >>> ChannelFacts([(1, 3, 5)], [], [(0, 0, 1, 3, 5)], []).gaps("nr", 9)
+        [(0, 0, 2), (1, 4, 8)]
+        """
+        if family in ("nh", "nl"):
+            taken = sorted((a, b) for _, a, b in (self.hi if family == "nh" else self.lo))
+        else:
+            taken = sorted(
+                (t2, t2) for _, _, _, t2, _ in (self.rise if family == "nr" else self.fall)
+            )
+        out = []
+        start = 0
+        for a, b in taken:
+            if a > start:
+                out.append((len(out), start, a - 1))
+            start = max(start, b + 1)
+        if start <= n_ticks - 1:
+            out.append((len(out), start, n_ticks - 1))
+        return out
+
 
 def bucket_width(n_runs: int, n_ticks: int) -> int:
     """Width of the index buckets: about two mean run lengths (a few intervals per bucket)."""
     return int(min(max(2 * n_ticks // max(n_runs, 1), 16), 1 << 16))
 
 
+_GAP_FACT = {"nh": "nohi", "nl": "nolo", "nr": "norise", "nf": "nofall"}
+
+
 def qualitative_facts(
     quals: Mapping[str, Qualitative | ChannelFacts],
     n_ticks: int,
     facts: Iterable[FactInterval] = (),
+    absences: Mapping[str, Iterable[str]] | None = None,
 ) -> str:
-    """The ASP facts: valid runs, edges and fact intervals (never one per tick)."""
+    """The ASP facts: valid runs, edges, the gaps ``absences`` asks for (channel name ->
+    families, :meth:`Program.absences`) and fact intervals (never one per tick)."""
     chans = {k: v if isinstance(v, ChannelFacts) else ChannelFacts.of(v) for k, v in quals.items()}
     width = bucket_width(sum(c.n_runs for c in chans.values()), n_ticks)
     out: list[str] = [f"ticks({n_ticks}).", f"#const w = {width}."]
@@ -105,6 +137,9 @@ def qualitative_facts(
         out += [f"lo({ch},{r},{a},{b})." for r, a, b in cf.lo]
         out += [f"rise({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in cf.rise]
         out += [f"fall({ch},{r},{a},{t1},{t2},{b})." for r, a, t1, t2, b in cf.fall]
+        for family in sorted((absences or {}).get(name, ())):
+            pred = _GAP_FACT[family]
+            out += [f"{pred}({ch},{g},{a},{b})." for g, a, b in cf.gaps(family, n_ticks)]
     for i, f in enumerate(merge_facts(facts, n_ticks)):
         args = "(" + ",".join(q(a) for a in f.args) + ("," if len(f.args) == 1 else "") + ")"
         out.append(f"fint({i},{q(f.predicate)},{args},{f.start_tick},{f.end_tick}).")
@@ -235,7 +270,7 @@ def recognize(
     check_signals(chronicles, log.signals, log.path)
     program = compile_chronicles(chronicles, log.dt_s)
     quals = extract(log, program)
-    matches = solve(program, qualitative_facts(quals, log.n_ticks, facts))
+    matches = solve(program, qualitative_facts(quals, log.n_ticks, facts, program.absences))
     time0 = float(log.frame.get_column("time")[0])
     return to_occurrences(program, matches, log.dt_s, time0)
 

@@ -67,6 +67,7 @@ class _Part:
     conditions: tuple[tuple[tuple[int, str], ...], ...]  # per point: (channel, kind) it needs
     back: tuple[float, ...]  # per point i: the largest p_n - p_i the bounds allow (or inf)
     shared: tuple[tuple[tuple[int, str], ...], ...]  # per pair (k, k+1): (channel, key) shared
+    gaps: tuple[int, ...]  # per pair (k, k+1): the least p_k+1 - p_k
     separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
     delay: int
     uses_facts: bool
@@ -84,7 +85,7 @@ class _Part:
         for g in c.gestalts:
             if g.start == c.points[-2] and g.end == c.points[-1]:
                 for it in g.items:
-                    if it.kind in ("rise", "fall") and separator is None:
+                    if it.kind in ("rise", "fall") and not it.negated and separator is None:
                         separator = (by_signal[it.signal], it.kind)
         return cls(
             c.name,
@@ -95,6 +96,7 @@ class _Part:
             conditions,
             tuple(float(b) for b in _back_bounds(cc)),
             tuple(tuple((by_signal[s], key) for s, key in p) for p in pair),
+            cc.gaps or (1,) * (len(c.points) - 1),
             separator,
             cc.max_min_duration,
             bool(c.holds),
@@ -107,8 +109,9 @@ def _back_bounds(cc) -> np.ndarray:
     n = len(cc.points)
     dist = np.full((n, n), np.inf)
     np.fill_diagonal(dist, 0.0)
+    gaps = cc.gaps or (1,) * (n - 1)
     for i in range(n - 1):
-        dist[i + 1, i] = -1.0  # p_i - p_{i+1} <= -1
+        dist[i + 1, i] = -float(gaps[i])  # p_i - p_{i+1} <= -gap (the order, lower bounds)
     for i, j, d in cc.bounds:
         dist[i, j] = min(dist[i, j], d)  # p_j - p_i <= d
     for k in range(n):
@@ -133,10 +136,13 @@ def _meet(a: list[tuple[int, int]], b: list[tuple[int, int]]) -> list[tuple[int,
 
 
 def _before(
-    a: list[tuple[int, int]], b: list[tuple[int, int]], cells: list[tuple[int, int]]
+    a: list[tuple[int, int]],
+    b: list[tuple[int, int]],
+    cells: list[tuple[int, int]],
+    gap: int = 1,
 ) -> list[tuple[int, int]]:
-    """The ticks of ``a`` before some tick of ``b`` in the same cell (all three lists of
-    disjoint intervals, latest first)."""
+    """The ticks of ``a`` at least ``gap`` before some tick of ``b`` in the same cell (all
+    three lists of disjoint intervals, latest first)."""
     out: list[tuple[int, int]] = []
     j = 0
     for cs, ce in cells:
@@ -146,7 +152,7 @@ def _before(
             break
         if b[j][1] < cs:
             continue  # no tick of b in this cell
-        last = min(b[j][1], ce) - 1
+        last = min(b[j][1], ce) - gap
         if cs <= last:
             out += _meet(a, [(cs, last)])
     return out
@@ -182,7 +188,8 @@ class OnlineRecognizer:
         self._joint: dict[tuple[str, ...], tuple[Program, dict[int, str]]] = {}
         n_points = max((len(cc.points) for cc in self.program.chronicles), default=2)
         bound_sum = max(
-            (sum(d for _, _, d in cc.bounds) for cc in self.program.chronicles), default=0
+            (sum(d for _, _, d in cc.bounds) + sum(cc.gaps) for cc in self.program.chronicles),
+            default=0,
         )
         self._lookahead = bound_sum + 2 * n_points + max(self._delay.values(), default=1) + 4
         # What to forget (retention.py): exact by default; ``horizon_s`` is an opt-in cap
@@ -279,6 +286,8 @@ class OnlineRecognizer:
             diff = flags != self._flags
             changed = np.arange(k) if t == 0 else np.flatnonzero(diff[:k] | diff[k:])
             self._changes(changed, flags, t)
+            if t == 0:  # the start of the stream opens every gap (absences)
+                self._affected.update(dict.fromkeys(range(k), 0))
             self._ok &= buf >= self._floor  # tick t itself
             np.maximum(self._floor, buf - self._tol2, out=self._floor)
             self._prev[:] = buf
@@ -383,7 +392,9 @@ class OnlineRecognizer:
         for c, runs in enumerate(self._runs):
             future = t + 1 if self._open[c] is not None else int(self._raw_start[c])
             ends = [INF if r.end is None else r.end for r in runs]
-            tracks[c] = Track([r.start for r in runs], ends, [r.level for r in runs], future)
+            edges = self._edges[c]
+            t2 = {kind: [e.t2 for e in edges if e.kind == kind] for kind in ("rise", "fall")}
+            tracks[c] = Track([r.start for r in runs], ends, [r.level for r in runs], future, t2=t2)
         keep = thresholds(self._structures, tracks, t)
         cap = -INF if self._cap is None else t - self._cap
         for c, runs in enumerate(self._runs):
@@ -505,7 +516,7 @@ class OnlineRecognizer:
                 cells = [(lo, end)]
                 for c, key in part.shared[k]:
                     cells = _meet(cells, self._intervals(c, key, lo, end))
-                spans = _before(spans, later, cells)
+                spans = _before(spans, later, cells, part.gaps[k])
                 if not spans:
                     return False
             later = spans
@@ -515,6 +526,26 @@ class OnlineRecognizer:
         """The ticks where a point with condition ``kind`` on channel ``c`` may lie, as
         disjoint intervals latest first, those ending before ``lo`` left out."""
         out = []
+        if kind[0] == "n":  # the gaps of an absence: between runs, or between edges' T2
+            if kind in ("nh", "nl"):
+                level = H if kind == "nh" else L
+                taken = [
+                    (r.start, end if r.end is None else r.end)
+                    for r in self._runs[c]
+                    if r.level == level
+                ]
+            else:
+                edge_kind = "rise" if kind == "nr" else "fall"
+                taken = [(e.t2, e.t2) for e in self._edges[c] if e.kind == edge_kind]
+            start = 0
+            for a, b in taken:
+                if a > start and a - 1 >= lo:
+                    out.append((start, a - 1))
+                start = max(start, b + 1)
+            if start <= end:
+                out.append((start, end))
+            out.reverse()
+            return out
         if kind in ("h", "l"):
             level = H if kind == "h" else L
             for r in reversed(self._runs[c]):
@@ -558,6 +589,7 @@ class OnlineRecognizer:
             self._channel_facts(horizon, names),
             horizon + 1,
             self._fact_intervals(horizon) if uses_facts else (),
+            program.absences,
         )
         self.calls += 1
         occs = to_occurrences(program, solve(program, text, unrolled=False), self.dt_s)

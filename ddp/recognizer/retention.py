@@ -35,7 +35,7 @@ arrays); ``OnlineRecognizer`` calls :func:`thresholds` at qualitative events onl
 from __future__ import annotations
 
 import math
-from bisect import bisect_left
+from bisect import bisect_left, bisect_right
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -49,7 +49,8 @@ INF = math.inf
 
 @dataclass(frozen=True)
 class Link:
-    """An activation ``kind`` (hi, lo, rise, fall) of channel ``channel`` over ``[i, j]``."""
+    """An activation ``kind`` (hi, lo, rise, fall, or an absence no_hi … no_fall) of
+    channel ``channel`` over ``[i, j]``."""
 
     kind: str
     channel: int
@@ -67,11 +68,19 @@ class Structure:
     bounds: tuple[tuple[int, int, int], ...]  # (i, j, D): p_j - p_i <= D ticks
     holds: tuple[tuple[str, int], ...]  # (predicate, point index)
     delay: int  # the largest minimum run length (ticks): occurrences are certain after it
+    gaps: tuple[int, ...] = ()  # per step k -> k+1 the least p_k+1 - p_k (default 1)
 
     @cached_property
-    def rules(self) -> tuple[tuple[bool, int, int, int, int], ...]:
-        """Per link: (is an edge, the level of the run holding ``p_j``, channel, i, j)."""
+    def rules(self) -> tuple[tuple[int, int, int, int, int], ...]:
+        """Per link: (mode, level, channel, i, j); mode ``SAME`` (``p_i`` in the ``level``
+        run holding ``p_j``), ``EDGE`` (in the run an edge to it leaves), ``RUN_GAP`` (in a
+        gap between ``level`` runs), ``EDGE_GAP`` (between the T2 of edges to ``level``)."""
         return tuple((*_BOUND[ln.kind], ln.channel, ln.i, ln.j) for ln in self.links)
+
+    @cached_property
+    def steps(self) -> tuple[int, ...]:
+        """Per step k -> k+1 the least ``p_k+1 - p_k``."""
+        return self.gaps or (1,) * (self.n_points - 1)
 
     @classmethod
     def of(cls, cc: CompiledChronicle, channel_of: Mapping[str, int]) -> Structure:
@@ -79,13 +88,18 @@ class Structure:
         c = cc.chronicle
         order = {p: k for k, p in enumerate(c.points)}
         links = tuple(
-            Link(it.kind, channel_of[it.signal], order[g.start], order[g.end])
+            Link(
+                f"no_{it.kind}" if it.negated else it.kind,
+                channel_of[it.signal],
+                order[g.start],
+                order[g.end],
+            )
             for g in c.gestalts
             for it in g.items
         )
         links = tuple(sorted(links, key=lambda ln: -ln.j))  # later points first: fewer rounds
         holds = tuple((h.predicate, order[h.point]) for h in c.holds)
-        return cls(c.name, len(c.points), links, cc.bounds, holds, cc.max_min_duration)
+        return cls(c.name, len(c.points), links, cc.bounds, holds, cc.max_min_duration, cc.gaps)
 
 
 def unanchored_points(c: Chronicle) -> list[str]:
@@ -129,19 +143,46 @@ class Track:
     run that may still become valid, or the next tick).
     """
 
-    __slots__ = ("start", "level", "future", "_ends", "_index")
+    __slots__ = ("start", "level", "future", "_ends", "_index", "_starts", "_t2")
 
     def __init__(
-        self, start: Sequence[int], end: Sequence[float], level: Sequence[int], future: int
+        self,
+        start: Sequence[int],
+        end: Sequence[float],
+        level: Sequence[int],
+        future: int,
+        t2: Mapping[str, Sequence[int]] | None = None,
     ) -> None:
+        """``t2``: per edge kind (rise, fall) the ticks its retained edges reach their new
+        level, in order (for absences of edges)."""
         self.start = start
         self.level = level
         self.future = future
+        self._t2 = {H: list((t2 or {}).get("rise", ())), L: list((t2 or {}).get("fall", ()))}
         self._ends: dict[int, list[float]] = {H: [], L: []}
         self._index: dict[int, list[int]] = {H: [], L: []}
+        self._starts: dict[int, list[int]] = {H: [], L: []}
         for k, lv in enumerate(level):
             self._ends[lv].append(end[k])
             self._index[lv].append(k)
+            self._starts[lv].append(start[k])
+
+    def run_gap_bound(self, level: int, tick: float) -> float:
+        """Lower bound of a point sharing a gap between ``level`` runs with a point at
+        ``tick`` or later: the end of the last closed ``level`` run starting at or before
+        ``tick`` (the gap starts after it; that run is kept); ``-inf`` if there is none."""
+        k = bisect_right(self._starts[level], tick) - 1
+        ends = self._ends[level]
+        while k >= 0 and ends[k] == INF:
+            k -= 1
+        return ends[k] if k >= 0 else -INF
+
+    def edge_gap_bound(self, to: int, tick: float) -> float:
+        """Lower bound of a point sharing a gap between edges to ``to`` (their T2) with a
+        point at ``tick`` or later: the last such T2 at or before ``tick``, else ``-inf``."""
+        t2 = self._t2[to]
+        k = bisect_right(t2, tick) - 1
+        return t2[k] if k >= 0 else -INF
 
     def first_ending_at_or_after(self, level: int, tick: float) -> int | None:
         """Index (among all runs) of the earliest ``level`` run ending at ``tick`` or later."""
@@ -167,7 +208,17 @@ class Track:
         return self.future
 
 
-_BOUND = {"hi": (False, H), "lo": (False, L), "rise": (True, H), "fall": (True, L)}
+SAME, EDGE, RUN_GAP, EDGE_GAP = 0, 1, 2, 3
+_BOUND = {
+    "hi": (SAME, H),
+    "lo": (SAME, L),
+    "rise": (EDGE, H),
+    "fall": (EDGE, L),
+    "no_hi": (RUN_GAP, H),
+    "no_lo": (RUN_GAP, L),
+    "no_rise": (EDGE_GAP, H),
+    "no_fall": (EDGE_GAP, L),
+}
 
 
 def lower_bounds(s: Structure, tracks: Mapping[int, Track], first: int) -> list[float]:
@@ -177,17 +228,25 @@ def lower_bounds(s: Structure, tracks: Mapping[int, Track], first: int) -> list[
     low[-1] = float(first)
     for _ in range(4 * (n + len(s.links) + len(s.bounds)) + 4):
         changed = False
-        for edge, level, c, i, j in s.rules:
+        for mode, level, c, i, j in s.rules:
             tr = tracks[c]
-            b = tr.edge_bound(level, low[j]) if edge else tr.same_run_bound(level, low[j])
+            if mode == SAME:
+                b = tr.same_run_bound(level, low[j])
+            elif mode == EDGE:
+                b = tr.edge_bound(level, low[j])
+            elif mode == RUN_GAP:
+                b = tr.run_gap_bound(level, low[j])
+            else:
+                b = tr.edge_gap_bound(level, low[j])
             if b > low[i]:
                 low[i], changed = b, True
         for i, j, d in s.bounds:
             if low[j] - d > low[i]:
                 low[i], changed = low[j] - d, True
+        steps = s.steps
         for k in range(1, n):
-            if low[k - 1] + 1 > low[k]:
-                low[k], changed = low[k - 1] + 1, True
+            if low[k - 1] + steps[k - 1] > low[k]:
+                low[k], changed = low[k - 1] + steps[k - 1], True
         if not changed:
             break
     return low

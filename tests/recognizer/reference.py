@@ -19,6 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 KINDS = ("hi", "lo", "rise", "fall")
+# Absences (extension, docs/chronicles.md): ``no_hi`` over [a, c]: no tick of [a, c] is in
+# a valid H run; ``no_rise``: no rising edge (t1, t2) has its t2 in [a, c]; likewise lo/fall.
+NO_KINDS = ("no_hi", "no_lo", "no_rise", "no_fall")
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,7 @@ class Chron:
     fact: str | None = None
     holds: tuple[tuple[str, tuple[str, ...], int | None], ...] = ()
     fact_args: tuple[str, ...] = ()
+    lower: tuple[tuple[int, int, int], ...] = ()  # (i, j, D): t_j - t_i >= D ticks
 
     @property
     def signals(self) -> list[str]:
@@ -173,6 +177,12 @@ def item_holds(x: Sequence[float], p: Params, kind: str, a: int, c: int) -> bool
         return hi(x, p, a, c)
     if kind == "lo":
         return lo(x, p, a, c)
+    if kind in ("no_hi", "no_lo"):
+        level = "H" if kind == "no_hi" else "L"
+        lv = levels(x, p)
+        return all(lv[t] != level for t in range(a, c + 1))
+    if kind in ("no_rise", "no_fall"):
+        return not any(a <= t2 <= c for _, t2 in edges(x, p, kind == "no_rise"))
     rising = kind == "rise"
     for t1 in range(a, c + 1):
         for t2 in range(t1 + 1, c + 1):
@@ -228,6 +238,9 @@ def witness_problems(
     for i, j, d in chron.bounds:
         if not assignment[j] - assignment[i] <= d:
             errs.append(f"{chron.points[j]} - {chron.points[i]} <= {d} fails")
+    for i, j, d in chron.lower:
+        if not assignment[j] - assignment[i] >= d:
+            errs.append(f"{d} <= {chron.points[j]} - {chron.points[i]} fails")
     return errs
 
 
@@ -297,6 +310,16 @@ def item_matrix(x: Sequence[float], p: Params, kind: str) -> np.ndarray:
         return hi_m & upper
     if kind == "lo":
         return lo_m & upper
+    if kind in NO_KINDS:
+        if kind in ("no_hi", "no_lo"):
+            bad = is_h if kind == "no_hi" else is_l
+        else:
+            bad = np.zeros(n, dtype=bool)
+            for _, t2 in edges(x, p, kind == "no_rise"):
+                bad[t2] = True
+        # [a, c] free of bad ticks: the count of bad ticks up to c equals that before a
+        count = np.concatenate(([0], np.cumsum(bad)))
+        return (count[None, 1:] == count[:-1, None]) & upper
     rising = kind == "rise"
     before, after = (lo_m, hi_m) if rising else (hi_m, lo_m)
     out = np.zeros((n, n), dtype=bool)
@@ -323,6 +346,9 @@ def build_tables(
     for i, j, d in chron.bounds:
         m = tables.pair.get((i, j), np.triu(np.ones((n, n), dtype=bool), k=1))
         tables.pair[i, j] = m & ((idx[None, :] - idx[:, None]) <= d)
+    for i, j, d in chron.lower:
+        m = tables.pair.get((i, j), np.triu(np.ones((n, n), dtype=bool), k=1))
+        tables.pair[i, j] = m & ((idx[None, :] - idx[:, None]) >= d)
     return tables
 
 
@@ -540,11 +566,13 @@ def render(
         lines.append(f"chronicle {c.name}")
         lines.append("  points " + " < ".join(c.points))
         for i, j, items in c.gestalts:
-            body = ", ".join(f"{k}({s})" for k, s in items)
+            body = ", ".join(f"{k.replace('_', ' ')}({s})" for k, s in items)
             lines.append(f"  [{c.points[i]}, {c.points[j]}] {body}")
         for i, j, d in c.bounds:
             lines.append(f"  within {c.points[j]} - {c.points[i]} <= {ms(d, dt_s)}")
-        if trigger and c.name in trigger:
+        for i, j, d in c.lower:
+            lines.append(f"  within {ms(d, dt_s)} <= {c.points[j]} - {c.points[i]}")
+        if trigger and trigger.get(c.name) is not None:
             k, s = trigger[c.name]
             lines.append(f"  trigger {k}({s})")
         for pred, args, point in c.holds:

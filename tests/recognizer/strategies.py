@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from hypothesis import strategies as st
 
-from .reference import KINDS, Chron, Params
+from .reference import KINDS, NO_KINDS, Chron, Params
 
 DT_S = 0.025
 LEVELS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 0.8, 0.85, 0.9, 0.95, 1.0)
@@ -79,7 +79,8 @@ def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> 
     """A random chronicle over ``signals``; at least one gestalt."""
     n_points = draw(st.integers(2, 4))
     points = tuple(f"{name.lower()}_p{k}" for k in range(n_points - 1)) + ("t",)
-    item = st.tuples(st.sampled_from(KINDS), st.sampled_from(signals))
+    # absences (no hi(S), ...) a fifth of the time
+    item = st.tuples(st.sampled_from(KINDS * 2 + NO_KINDS), st.sampled_from(signals))
     pairs = [(k, k + 1) for k in range(n_points - 1)]
     extra = [(i, j) for i in range(n_points) for j in range(i + 2, n_points)]
     gestalts = []
@@ -102,8 +103,12 @@ def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> 
     if draw(st.booleans()):
         i, j = draw(st.sampled_from(pairs + extra))
         bounds.append((i, j, draw(st.integers(1, max_span))))
+    lower = []
+    if draw(st.integers(0, 3)) == 0:  # a lower bound between consecutive points
+        i, j = draw(st.sampled_from(pairs))
+        lower.append((i, j, draw(st.integers(1, max(2, max_span // 3)))))
     fact_point = draw(st.one_of(st.none(), st.integers(0, n_points - 1)))
-    return Chron(name, points, tuple(gestalts), tuple(bounds), fact_point, None)
+    return Chron(name, points, tuple(gestalts), tuple(bounds), fact_point, None, lower=tuple(lower))
 
 
 @st.composite
@@ -132,9 +137,11 @@ def cases(
 
 
 @st.composite
-def trigger_for(draw: st.DrawFn, chron: Chron) -> tuple[str, str]:
+def trigger_for(draw: st.DrawFn, chron: Chron) -> tuple[str, str] | None:
     """A trigger line's qualitative activation, one of the chronicle's own items."""
-    items = [it for _, _, its in chron.gestalts for it in its]
+    items = [it for _, _, its in chron.gestalts for it in its if it[0] in KINDS]
+    if not items:  # only absences: a trigger names one of the chronicle's activations
+        return None
     return draw(st.sampled_from(items))
 
 

@@ -57,7 +57,7 @@ def test_replay_missing_signal_exits_2_naming_columns(tmp_path, capsys):
     chr_.write_text("chronicle Other\n points a < b\n [a, b] hi(Sonar)\nend\n")
     assert main(["replay", LOG, "-c", str(chr_)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"{chr_}:1:1:") and "'Sonar'" in err and "GoThruDoor" in err
+    assert err.startswith(f"{chr_}:3:12:") and "'Sonar'" in err and "GoThruDoor" in err
     assert "Traceback" not in err
 
 

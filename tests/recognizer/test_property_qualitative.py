@@ -56,12 +56,19 @@ def test_rendered_text_parses_back(case):
         c = parsed[chron.name]
         assert c.points == chron.points
         got = sorted(
-            (g.start, g.end, tuple((it.kind, it.signal) for it in g.items)) for g in c.gestalts
+            (
+                g.start,
+                g.end,
+                tuple((f"no_{it.kind}" if it.negated else it.kind, it.signal) for it in g.items),
+            )
+            for g in c.gestalts
         )
         want = sorted((chron.points[i], chron.points[j], items) for i, j, items in chron.gestalts)
         assert got == want
         bounds = sorted((b.start, b.end, b.ticks(DT_S)) for b in c.bounds)
         assert bounds == sorted((chron.points[i], chron.points[j], d) for i, j, d in chron.bounds)
+        lower = sorted((b.start, b.end, b.ticks(DT_S)) for b in c.lower_bounds)
+        assert lower == sorted((chron.points[i], chron.points[j], d) for i, j, d in chron.lower)
         fp = chron.n if chron.fact_point is None else chron.fact_point
         assert c.dated_at == chron.points[fp]
         assert c.fact == chron.name

@@ -7,6 +7,7 @@
 %                       shares there with point K-1, Y those it shares with point K+1
 %   last(C, N)          index of the recognition point
 %   within(C, J, K, D)  bound  p_K - p_J <= D ticks
+%   gap(C, K, G)        p_K+1 - p_K >= G ticks (1: the strict order; more: a lower bound)
 %
 % The set of feasible assignments is closed under pointwise max, so for each tick z of
 % point K there is a latest feasible prefix M(z) = (p_0..p_K) with p_K = z. The sweep keeps
@@ -15,7 +16,7 @@
 % constant when D = neg. The step rules from point K to point K + 1 are the program part
 % step(k, j) of step.lp.
 
-#defined within/4. #defined form/7. #defined rpiece/4. #defined rform/6.
+#defined within/4. #defined gap/3. #defined form/7. #defined rpiece/4. #defined rform/6.
 
 #const inf = 1000000000.
 #const neg = -1000000000.

@@ -15,9 +15,14 @@
 %                     of the run it reaches (Id = the run it leaves)
 %   rl(Ch), rh(Ch)    the L run a rise leaves / the H run it reaches (Id as for rs)
 %   fh(Ch), fl(Ch)    the H run a fall leaves / the L run it reaches
+%   nh(Ch) … nf(Ch)   a gap of nohi … nofall (Id = the gap), for absences ``no K(S)``
 %   fact(P, Args)     an interval where the fact holds
 %   all               the whole log (a point with no condition)
+%   nohi(Ch, G, S, E)  nolo(...)    gap G of channel Ch: ticks S..E hold no tick of a valid
+%                                   H (L) run; norise(...) nofall(...): no rising (falling)
+%                                   edge reaches its new level at a tick of S..E
 #defined hi/4. #defined lo/4. #defined rise/6. #defined fall/6. #defined fint/5.
+#defined nohi/4. #defined nolo/4. #defined norise/4. #defined nofall/4.
 
 #program h.
 ivl(h(Ch), R, S, E) :- hi(Ch, R, S, E).
@@ -35,6 +40,14 @@ ivl(fs(Ch), R, S, E) :- fall(Ch, R, S, _, _, E).
 ivl(fh(Ch), R, S, T1) :- fall(Ch, R, S, T1, _, _).
 #program fl.
 ivl(fl(Ch), R, T2, E) :- fall(Ch, R, _, _, T2, E).
+#program nh.
+ivl(nh(Ch), G, S, E) :- nohi(Ch, G, S, E).
+#program nl.
+ivl(nl(Ch), G, S, E) :- nolo(Ch, G, S, E).
+#program nr.
+ivl(nr(Ch), G, S, E) :- norise(Ch, G, S, E).
+#program nf.
+ivl(nf(Ch), G, S, E) :- nofall(Ch, G, S, E).
 #program fact.
 ivl(fact(P, Args), F, S, E) :- fint(F, P, Args, S, E).
 #program all.

@@ -19,19 +19,22 @@ next(C, B, k, A, A2) :- piece(C, B, k, A, _, Y), top(C, B, k, Y, M), A < M,
 range(C, B, k, A, A2, Y) :- next(C, B, k, A, A2), piece(C, B, k, A, _, Y).
 range(C, B, k, A, inf, Y) :- top(C, B, k, Y, A).
 
-% That range met with the admissible intervals of point j in the class: a tracking part
-% (p_k = z - 1, for z <= Z+1) and a constant part (p_k = Z, the piece's last tick).
+% With gap(C, k, G) (p_j - p_k >= G; G = 1 is the strict order), the piece gives the
+% latest p_k <= z - G for z in [A+G, A'+G-1]. That range met with the admissible
+% intervals of point j in the class: a tracking part (p_k = z - G, for z <= Z+G) and a
+% constant part (p_k = Z, the piece's last tick).
 meet(C, B, j, A, Lo, Hi, Y2) :- range(C, B, k, A, H, Y), adm(C, B, j, S, E, Y, Y2),
-    Lo = (A+1+S+|A+1-S|)/2, Hi = (H+E-|H-E|)/2, Lo <= Hi, step(C, k, j).
-track(C, B, j, Lo, (Hi+Z+1-|Hi-Z-1|)/2, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
-    piece(C, B, k, A, Z, _), Lo <= Z+1, step(C, k, j).
-hold(C, B, j, (Lo+Z+2+|Lo-Z-2|)/2, Hi, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
-    piece(C, B, k, A, Z, _), Z+2 <= Hi, step(C, k, j).
+    gap(C, k, G), Lo = (A+G+S+|A+G-S|)/2, Hi = (H+G-1+E-|H+G-1-E|)/2, Lo <= Hi,
+    step(C, k, j).
+track(C, B, j, Lo, (Hi+Z+G-|Hi-Z-G|)/2, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
+    piece(C, B, k, A, Z, _), gap(C, k, G), Lo <= Z+G, step(C, k, j).
+hold(C, B, j, (Lo+Z+G+1+|Lo-Z-G-1|)/2, Hi, Y, A) :- meet(C, B, j, A, Lo, Hi, Y),
+    piece(C, B, k, A, Z, _), gap(C, k, G), Z+G+1 <= Hi, step(C, k, j).
 cand(C, B, j, L, H, Y) :- track(C, B, j, L, H, Y, _).
 cand(C, B, j, L, H, Y) :- hold(C, B, j, L, H, Y, _).
-cform(C, B, j, L, P, D+1, V) :- track(C, B, j, L, _, _, A), form(C, B, k, A, P, D, V),
-    step(C, k, j).
-cform(C, B, j, L, k, 1, inf) :- track(C, B, j, L, _, _, _), step(C, k, j).
+cform(C, B, j, L, P, D+G, V) :- track(C, B, j, L, _, _, A), form(C, B, k, A, P, D, V),
+    gap(C, k, G), step(C, k, j).
+cform(C, B, j, L, k, G, inf) :- track(C, B, j, L, _, _, _), gap(C, k, G), step(C, k, j).
 cform(C, B, j, L, P, neg, (Z-D+V-|Z-D-V|)/2) :- hold(C, B, j, L, _, _, A),
     piece(C, B, k, A, Z, _), form(C, B, k, A, P, D, V), step(C, k, j).
 cform(C, B, j, L, k, neg, Z) :- hold(C, B, j, L, _, _, A), piece(C, B, k, A, Z, _),
