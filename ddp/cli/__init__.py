@@ -29,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "plan": ("ddp.cli.plan", "plan", "Plan with an off-the-shelf planner (unified-planning)."),
     "shell": ("ddp.cli.shell", "shell", "Query a run's belief base interactively."),
     "plot": ("ddp.cli.plot", "plot", "Plot an activation log like the paper's Fig. 3."),
+    "sweep": ("ddp.cli.sweep", "sweep", "Run a scenario over floors and seeds, judged by truth."),
 }
 
 

@@ -1,0 +1,238 @@
+"""One case of a sweep, run and judged: :func:`run_case` returns a :class:`RunRecord`.
+
+This is the one function the engines map (a process pool or Ray): it runs in a worker
+that imported DD&P once, writes the case's run directory, judges the run by its ground
+truth (:mod:`ddp.sweep.judge`) and returns plain data. A run's record depends only on
+its scenario, floor and seed (and the simulated seconds), never on the worker or the
+engine, except ``wall_s``, ``setup_s`` and ``attempt``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import traceback
+from dataclasses import asdict, dataclass, field, fields
+from enum import StrEnum
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ddp.sweep.cases import Case
+from ddp.sweep.judge import FactScore, Source, pose_errors_m, score_facts
+
+ATTEMPTS_DIR = ".attempts"  # in the sweep directory: one line per attempt of a case
+
+
+class Outcome(StrEnum):
+    """Whether a case's run could be completed (whatever its goal's outcome)."""
+
+    COMPLETED = "completed"
+    """The run ended (its time was up, or a hook stopped it) and was judged."""
+    FAILED = "failed"
+    """The run could not complete: an error, an output that could not be written, or its
+    worker died on every attempt (``error`` says which)."""
+    INTERRUPTED = "interrupted"
+    """Ctrl-C or SIGTERM ended it early (its records are kept)."""
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """A case's run: how it ended, its goal, its facts against ground truth, its cost."""
+
+    index: int
+    run: str  # the run directory's name in the sweep directory
+    floor: str
+    seed: int
+    outcome: Outcome
+    status: str = ""  # run.json's status ("completed", "stopped", …; "" if none)
+    goal: str | None = None  # the goal's status (None: no deliberation)
+    why_not: str = ""  # why the goal was not reached (empty when it was, or no goal)
+    succeeded: bool = False  # goal reached (if any) and no claim false by ground truth
+    sim_s: float = 0.0
+    ticks: int = 0
+    delivered: int | None = None  # letters delivered (the office's errands), of ``letters``
+    letters: int | None = None
+    false_claims: int = 0
+    recognized: tuple[str, ...] = ()
+    facts: tuple[FactScore, ...] = ()
+    pose_err_p50_m: float | None = None
+    pose_err_p95_m: float | None = None
+    pose_err_max_m: float | None = None
+    wall_s: float = 0.0  # in the worker, from the start of the case to its record
+    setup_s: float = 0.0  # of which: the assembly of the closed loop
+    attempt: int = 1  # 2: its worker died on the first attempt and it was retried
+    error: str = ""  # why it could not complete
+    detail: str = field(default="", compare=False)  # a traceback, for a bug
+
+    def to_json(self) -> dict[str, Any]:
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d["outcome"] = str(self.outcome)
+        d["recognized"] = list(self.recognized)
+        d["facts"] = [f.to_json() for f in self.facts]
+        return d
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> RunRecord:
+        d = dict(d)
+        d["outcome"] = Outcome(d["outcome"])
+        d["recognized"] = tuple(d["recognized"])
+        d["facts"] = tuple(FactScore.from_json(f) for f in d["facts"])
+        return cls(**d)
+
+    def without_costs(self) -> dict[str, Any]:
+        """Everything that depends only on the case (for comparing engines)."""
+        d = asdict(self)
+        for key in ("wall_s", "setup_s", "attempt", "detail"):
+            d.pop(key)
+        return d
+
+
+def failed_record(case: Case, error: str, attempt: int = 1, detail: str = "") -> RunRecord:
+    """The record of a case whose run could not complete."""
+    return RunRecord(
+        case.index,
+        case.name,
+        case.floor,
+        case.seed,
+        Outcome.FAILED,
+        attempt=attempt,
+        error=error,
+        detail=detail,
+    )
+
+
+def note_attempt(case: Case) -> int:
+    """Count this attempt at ``case`` (a line in the sweep's ``.attempts/<case>``): 1 the
+    first time, 2 when an engine retries it after its worker died."""
+    if not case.sweep_dir:
+        return 1
+    marks = Path(case.sweep_dir) / ATTEMPTS_DIR
+    marks.mkdir(exist_ok=True)
+    fd = os.open(marks / case.name, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    try:
+        os.write(fd, f"{os.getpid()}\n".encode())
+    finally:
+        os.close(fd)
+    return len((marks / case.name).read_text().splitlines())
+
+
+def run_case(case: Case) -> RunRecord:
+    """Run ``case`` into its run directory (no pictures) and judge it. Never raises for a
+    run that fails: the record says why (``Outcome.FAILED``)."""
+    from ddp.errors import DDPError
+    from ddp.scenario import prepare, succeeded
+    from ddp.scenario.results import ScenarioRun
+
+    t0 = time.perf_counter()
+    attempt = note_attempt(case)
+    try:
+        # the sweep directory is this sweep's own: a directory already there is this
+        # case's earlier attempt (its worker died), replaced
+        parts = prepare(
+            case.scenario,
+            seed=case.seed,
+            out=case.run_dir,
+            arena=case.arena,
+            errands=case.deliveries,
+            overwrite=True,
+        )
+        setup_s = time.perf_counter() - t0
+        try:
+            deliberating = parts.deliberation is not None
+            chronicles = list(parts.scenario.chronicles)
+            parts.run(case.seconds)
+        finally:
+            parts.release()
+        run = ScenarioRun.load(parts.run_dir)
+    except DDPError as exc:
+        return failed_record(case, str(exc), attempt)
+    except Exception as exc:  # a bug: the sweep goes on, the record names it
+        return failed_record(
+            case, f"internal error: {type(exc).__name__}: {exc}", attempt, traceback.format_exc()
+        )
+    s = run.summary
+    letters = s.get("letters")
+    err = pose_errors_m(run.truth) if run.truth.height else np.array([])
+    status = str(run.status)
+    outcome = (
+        Outcome.COMPLETED
+        if status in ("completed", "stopped")
+        else Outcome.INTERRUPTED
+        if status == "interrupted"
+        else Outcome.FAILED
+    )
+    goal = s.get("goal_status")
+    return RunRecord(
+        case.index,
+        case.name,
+        case.floor,
+        case.seed,
+        outcome,
+        status=status,
+        goal=None if goal is None else str(goal),
+        why_not="" if goal in (None, "reached") else str(s.get("goal_reason", "")),
+        succeeded=succeeded(s),
+        sim_s=float(s.get("time_s", run.seconds)),
+        ticks=int(s.get("ticks", 0)),
+        delivered=None if letters is None else len(s.get("delivered", [])),
+        letters=None if letters is None else len(letters),
+        false_claims=len(s.get("false_claims", [])),
+        recognized=tuple(str(f) for f in s.get("recognized", [])),
+        facts=score_facts(
+            run.truth,
+            run.events,
+            _chronicle_facts(chronicles),
+            (Source.CHRONICLE, Source.BELIEF) if deliberating else (Source.CHRONICLE,),
+        ),
+        pose_err_p50_m=_round(np.percentile(err, 50)) if len(err) else None,
+        pose_err_p95_m=_round(np.percentile(err, 95)) if len(err) else None,
+        pose_err_max_m=_round(err.max()) if len(err) else None,
+        wall_s=time.perf_counter() - t0,
+        setup_s=setup_s,
+        attempt=attempt,
+        error="" if outcome is Outcome.COMPLETED else str(s.get("stop_reason") or status),
+    )
+
+
+def _round(x: float) -> float:
+    return round(float(x), 6)
+
+
+def _chronicle_facts(files: list[Path]) -> list[str]:
+    """The predicates the scenario's chronicles conclude (scored even when never seen)."""
+    from ddp.recognizer import load_chronicles
+
+    return sorted({c.fact for c in load_chronicles(files) if c.fact}) if files else []
+
+
+# imported once by each worker before its first run (else the first run of each worker
+# pays for them: unified-planning's alone takes seconds on a loaded machine)
+WARM_MODULES = (
+    "polars",
+    "clingo",
+    "pymunk",
+    "ddp.scenario",
+    "ddp.scenario.results",
+    "ddp.domains.office",
+    "unified_planning.shortcuts",
+    "unified_planning.io",
+)
+
+
+def warm_up() -> None:
+    """Import what every run needs (a Ray worker's setup hook)."""
+    import importlib
+
+    for name in WARM_MODULES:
+        importlib.import_module(name)
+
+
+def init_worker() -> None:
+    """A pool worker's start: :func:`warm_up`; Ctrl-C is left to the driver (a run in
+    progress still ends cleanly, as ``interrupted``)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    warm_up()
