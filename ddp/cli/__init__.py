@@ -24,6 +24,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "run": ("ddp.cli.run", "run", "Run a scenario in the simulator (closed loop)."),
     "replay": ("ddp.cli.replay", "replay", "Recognize chronicles on a logged activation history."),
     "qa": ("ddp.cli.qa", "qa", "List a log's qualitative activations (runs and edges)."),
+    "explain": ("ddp.cli.explain", "explain", "Why a chronicle occurred, or did not, on a log."),
     "compile": ("ddp.cli.compile", "compile_", "Print the ASP program compiled from chronicles."),
     "check": ("ddp.cli.check", "check", "Validate chronicle, arena, PDDL and influence files."),
     "plan": ("ddp.cli.plan", "plan", "Plan with an off-the-shelf planner (unified-planning)."),

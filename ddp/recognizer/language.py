@@ -86,6 +86,13 @@ class Bound:
     end: str
     seconds: float
     lower: bool = False
+    line: int = field(default=0, compare=False)
+    column: int = field(default=0, compare=False)
+
+    def __str__(self) -> str:
+        if self.lower:
+            return f"within {self.seconds:g}s <= {self.end} - {self.start}"
+        return f"within {self.end} - {self.start} <= {self.seconds:g}s"
 
     def ticks(self, dt_s: float) -> int:
         return round(self.seconds / dt_s)
@@ -98,6 +105,11 @@ class Holds:
     predicate: str
     args: tuple[str, ...]
     point: str
+    line: int = field(default=0, compare=False)
+    column: int = field(default=0, compare=False)
+
+    def __str__(self) -> str:
+        return f"holds {self.predicate}({', '.join(self.args)}) at {self.point}"
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -343,6 +355,11 @@ class _Builder:
         )
         return InputError(self.path, message, line, col)
 
+    def where(self, node) -> tuple[int, int]:
+        """The line and column a tree node starts at."""
+        meta = node.meta
+        return (meta.line, meta.column) if not meta.empty else (0, 0)
+
     def build(self, tree) -> list[Chronicle]:
         defaults: dict[str, float | None] = {}
         per_signal: dict[str, dict[str, float | None]] = {}
@@ -477,7 +494,7 @@ class _Builder:
                 if "upper" in sides:
                     d_tok = sides["upper"]
                     seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
-                    bounds.append(Bound(a, b, seconds))
+                    bounds.append(Bound(a, b, seconds, False, *self.where(stmt)))
                 if "lower" in sides:
                     d_tok = sides["lower"]
                     seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
@@ -487,7 +504,7 @@ class _Builder:
                             f"not neighbours in 'points' (bound the steps between them instead)",
                             d_tok,
                         )
-                    lower_bounds.append(Bound(a, b, seconds, lower=True))
+                    lower_bounds.append(Bound(a, b, seconds, True, *self.where(stmt)))
             elif kind == "trigger":
                 trigger = self.item(stmt.children[0])
                 trigger_node = stmt
@@ -505,7 +522,7 @@ class _Builder:
                 pred = str(stmt.children[0])
                 args = self.args(stmt.children[1])
                 at = point(stmt.children[2]) if len(stmt.children) > 2 else points[-1]
-                holds.append(Holds(pred, args, at))
+                holds.append(Holds(pred, args, at, *self.where(stmt)))
         if len(points) < 2:
             raise self.err(f"chronicle '{name}' needs at least two points", name_tok)
         if not gestalts:

@@ -18,6 +18,7 @@ from ddp.recognizer.occurrence import Occurrence
 if TYPE_CHECKING:
     import polars as pl
 
+    from ddp.recognizer.explain import Explanation
     from ddp.recognizer.language import ChronicleSet
 
 COLORS = ("tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:cyan")
@@ -114,4 +115,62 @@ def plot_activations(
         path = Path(path)
         fig.savefig(path, format="svg" if path.suffix.lower() == ".svg" else "png", dpi=110)
         plt.close(fig)
+    return fig
+
+
+def plot_explanation(frame: pl.DataFrame, explanation: Explanation, path: str | Path):
+    """Draw an explanation (``ddp explain --plot``): the chronicle's signals, the witness
+    points as dotted lines, and per construct its ticks shaded on its signal's lane, green
+    where it holds, red where it fails (the failing construct named on its lane)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    c = explanation.chronicle
+    names = c.signals
+    time = frame.get_column("time").to_numpy()
+    dt, t0 = explanation.dt_s, explanation.time0
+    fig, axes = plt.subplots(
+        len(names), 1, sharex=True, figsize=(11, 1.4 + 0.9 * len(names)), squeeze=False
+    )
+    axes = axes[:, 0]
+    color = "tab:green" if explanation.occurred else "tab:red"
+    for ax, name in zip(axes, names, strict=True):
+        x = frame.get_column(name).to_numpy()
+        p = c.params.get(name)
+        hi, lo = (p.hi, p.lo) if p is not None else (0.8, 0.2)
+        ax.axhline(hi, color="tab:blue", lw=0.6, ls="--")
+        ax.axhline(lo, color="tab:gray", lw=0.6, ls="--")
+        ax.plot(time, x, color="black", lw=1.0)
+        ax.set_ylabel(name, rotation=0, ha="right", va="center", fontsize=8)
+        ax.set_ylim(-0.05, 1.1)
+        ax.tick_params(labelsize=7)
+        for point, tick in explanation.witness.items():
+            ax.axvline(t0 + tick * dt, color="tab:gray", lw=0.8, ls=":")
+            if ax is axes[0]:
+                ax.annotate(
+                    point,
+                    (t0 + tick * dt, 1.1),
+                    xytext=(2, 2),
+                    textcoords="offset points",
+                    fontsize=7,
+                    annotation_clip=False,
+                )
+        for e in explanation.evidence:
+            if e.signal not in (name, None):  # a bound or holds: shaded on every lane
+                continue
+            a, b = e.ticks
+            ax.axvspan(t0 + a * dt, t0 + max(b, a + 1) * dt, color=color, alpha=0.15, lw=0)
+            if not explanation.occurred and (e.signal is not None or ax is axes[0]):
+                ax.text(t0 + a * dt, 0.5, f" {e.construct}", color=color, fontsize=8, va="center")
+    axes[-1].set_xlabel("time (s)")
+    head = explanation.format().splitlines()[0]
+    if explanation.failing is not None:
+        head += f"\nfirst failing construct: {explanation.failing}"
+    fig.suptitle(head, fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, format="svg" if path.suffix.lower() == ".svg" else "png", dpi=110)
+    plt.close(fig)
     return fig
