@@ -83,6 +83,21 @@ def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
     type=click.Path(dir_okay=False),
     help="Also draw the log and occurrences (PNG/SVG).",
 )
+@click.option(
+    "--workers",
+    type=click.IntRange(1, 4096),
+    default=None,
+    help="Batch replay (LOG a glob such as 'runs/**/activations.parquet'): logs at once.",
+)
+@click.option(
+    "--ray",
+    "ray_address",
+    is_flag=False,
+    flag_value="",
+    default=None,
+    metavar="[ADDRESS]",
+    help="Batch replay on Ray: a local Ray, or the cluster at ADDRESS. Needs 'ddp[ray]'.",
+)
 def replay(
     log: str,
     chronicle_files: tuple[str, ...],
@@ -90,6 +105,8 @@ def replay(
     facts_file: str | None,
     online: bool,
     plot_path: str | None,
+    workers: int | None = None,
+    ray_address: str | None = None,
 ) -> int:
     """Recognize the chronicles of the .chr files on LOG (Parquet, Arrow IPC or CSV, or a
     run directory: its activations with the belief facts of its facts.jsonl).
@@ -99,7 +116,16 @@ def replay(
     "time"[, "args"]}[, "reported_tick"]}. Exit 0 when something was recognized, 1 when
     the log holds no occurrence, 2 for bad input (a malformed log or chronicle file, or a
     chronicle using a signal the log lacks).
+
+    Batch replay: LOG a glob pattern (quoted; ``**`` matches any depth), or --workers or
+    --ray: every matching log offline, in parallel, one JSON line per occurrence with its
+    log's path first ({"log", "chronicle", ...}), log by log in sorted order; the same
+    results as one log at a time.
     """
+    from ddp.sweep.replay import GLOB_CHARS
+
+    if GLOB_CHARS & set(log) or workers is not None or ray_address is not None:
+        return _batch(log, chronicle_files, facts_file, online, plot_path, workers, ray_address)
     from ddp.logio import read_log
     from ddp.recognizer import load_chronicles
     from ddp.recognizer.matching import check_signals
@@ -129,6 +155,42 @@ def replay(
         _table(occs, online)
     if not occs:
         click.echo("ddp replay: no occurrence", err=True)
+        return 1
+    return 0
+
+
+def _batch(
+    pattern: str,
+    chronicle_files: tuple[str, ...],
+    facts_file: str | None,
+    online: bool,
+    plot_path: str | None,
+    workers: int | None,
+    ray_address: str | None,
+) -> int:
+    """Many logs through :func:`ddp.sweep.replay_many` (a process pool or Ray)."""
+    import os
+
+    from ddp.errors import InputError
+    from ddp.sweep import expand_logs, replay_many
+
+    for given, name in ((facts_file, "--facts"), (online, "--online"), (plot_path, "--plot")):
+        if given:
+            raise InputError(name, f"{name} is for one log, not a batch replay")
+    if ray_address is not None:
+        import importlib.util
+
+        if importlib.util.find_spec("ray") is None:
+            raise InputError("--ray", "Ray is not installed: pip install 'ddp[ray]'")
+    logs = expand_logs([pattern])
+    n = workers or min(os.cpu_count() or 1, len(logs))
+    ray = None if ray_address is None else (ray_address or True)
+    found = 0
+    for record in replay_many(logs, chronicle_files, workers=n, ray=ray):
+        click.echo(json.dumps(record))
+        found += 1
+    if not found:
+        click.echo(f"ddp replay: no occurrence in {len(logs)} logs", err=True)
         return 1
     return 0
 

@@ -107,3 +107,33 @@ def test_plot_command(tmp_path, capsys):
     assert main(["plot", LOG, "-c", CHR, "--out", str(out)]) == 0
     assert "1 occurrences" in capsys.readouterr().out and out.exists()
     assert main(["plot", LOG, "--out", str(tmp_path / "fig.gif")]) == 2
+
+
+def test_batch_replay_over_a_glob_gives_each_log_its_own_results(tmp_path, capsys):
+    # three runs: the fixture twice and a log with nothing to recognize (all zero)
+    import polars as pl
+
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "activations.csv").write_text(Path(LOG).read_text())
+    frame = pl.read_csv(LOG)
+    quiet = frame.with_columns([pl.lit(0.0).alias(c) for c in frame.columns if c != "time"])
+    (tmp_path / "c").mkdir()
+    quiet.write_csv(tmp_path / "c" / "activations.csv")
+    single = {}
+    for name in ("a", "b", "c"):
+        rc = main(["replay", str(tmp_path / name / "activations.csv"), "-c", CHR, "--json"])
+        single[name] = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+        assert rc == (1 if name == "c" else 0)
+    pattern = str(tmp_path / "*" / "activations.csv")
+    assert main(["replay", pattern, "-c", CHR, "--workers", "2"]) == 0
+    batch = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert [Path(o["log"]).parent.name for o in batch] == ["a", "b"]  # sorted, c has none
+    for o in batch:
+        name = Path(o.pop("log")).parent.name
+        assert [o] == single[name]
+
+
+def test_batch_replay_of_a_pattern_matching_nothing_is_bad_input(tmp_path, capsys):
+    assert main(["replay", str(tmp_path / "*.parquet"), "-c", CHR]) == 2
+    assert "no log matches this pattern" in capsys.readouterr().err
