@@ -1,12 +1,16 @@
 """Activation logs in and out: Parquet, Arrow IPC (file or stream) and CSV, validated.
 
 A log is a ``time`` column (seconds, strictly increasing, uniform period) plus one
-Float64 column per signal. Every check is vectorized; a problem raises
-:class:`~ddp.errors.InputError` naming the file, the 1-based data row and the column.
+Float64 column per signal. Every check is vectorized over the whole table (linear in
+its size, however wide); a problem raises :class:`~ddp.errors.InputError` naming the
+file, the 1-based data row and the column. Only regular files are read (a FIFO named
+``log.csv`` would block), and a reader's panic on a corrupt file (pyo3's
+``PanicException``, no ``Exception``) is bad input too.
 """
 
 from __future__ import annotations
 
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -49,10 +53,16 @@ class ActivationLog:
 def read_log(path: str | Path) -> ActivationLog:
     """Read and validate a log by suffix (``.parquet``, ``.arrow``/``.arrows``/``.ipc``/``.feather``, ``.csv``)."""
     path = Path(path)
-    if not path.exists():
-        raise InputError(path, "no such file")
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        raise InputError(path, "no such file") from None
+    except OSError as exc:
+        raise InputError(path, f"cannot read: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(mode):
+        raise InputError(path, f"not a regular file (a {_file_kind(mode)}): a log is a file")
     suffix = path.suffix.lower()
-    if path.is_file() and path.stat().st_size == 0:
+    if path.stat().st_size == 0:
         raise InputError(path, "empty file: no header, no data")
     if suffix not in SUFFIXES:
         raise InputError(
@@ -60,13 +70,43 @@ def read_log(path: str | Path) -> ActivationLog:
         )
     import polars as pl
     import pyarrow as pa
+    from polars.exceptions import PanicException
 
     try:
         frame = _read_frame(path, suffix)
     except (pl.exceptions.PolarsError, pa.ArrowException, OSError, UnicodeDecodeError) as exc:
         # a corrupt or foreign file (what the readers raise for it): bad input
-        raise InputError(path, f"cannot read {suffix[1:]} log: {exc}") from None
+        raise InputError(path, f"cannot read {suffix[1:]} log: {_first_line(exc)}") from None
+    except PanicException as exc:  # the Rust reader gave up on a corrupt file
+        raise InputError(
+            path, f"cannot read {suffix[1:]} log (corrupt?): {_first_line(exc)}"
+        ) from None
     return validate_frame(frame, path)
+
+
+def _file_kind(mode: int) -> str:
+    for test, kind in (
+        (stat.S_ISDIR, "directory"),
+        (stat.S_ISFIFO, "FIFO"),
+        (stat.S_ISSOCK, "socket"),
+        (stat.S_ISCHR, "character device"),
+        (stat.S_ISBLK, "block device"),
+    ):
+        if test(mode):
+            return kind
+    return "special file"
+
+
+def _shown(name: str) -> str:
+    """A column name for a one-line message: control characters escaped (``'\\r'``)."""
+    if name.isprintable():
+        return name
+    return name.encode("unicode_escape").decode("ascii")
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0][:300] if text else type(exc).__name__
 
 
 def _read_frame(path: Path, suffix: str) -> pl.DataFrame:
@@ -126,34 +166,53 @@ def validate_frame(frame: pl.DataFrame, path: str | Path | None = None) -> Activ
         raise InputError(path, "missing 'time' column", 1, 1)
     if frame.height == 0:
         raise InputError(path, "empty log: no data rows", 1, 1)
-    for col_index, (col, dtype) in enumerate(frame.schema.items(), start=1):
-        if not dtype.is_numeric():
-            column = frame.get_column(col)
-            as_float = column.cast(pl.Float64, strict=False)
-            bad = column.is_not_null() & as_float.is_null()
-            rows = np.flatnonzero(bad.to_numpy())
-            if dtype == pl.String and not rows.size:
-                # CSV text that is all numbers ("nan" and "inf" included): take the numbers,
-                # so that a non-finite value is reported at its own row below.
-                frame = frame.with_columns(as_float.alias(col))
-                continue
-            row = int(rows[0]) + 1 if rows.size else 1
-            shown = f" ({column[row - 1]!r})" if rows.size else ""
+    index = {col: i for i, col in enumerate(frame.columns, start=1)}
+    texts = []
+    for col, dtype in frame.schema.items():
+        if dtype.is_numeric():
+            continue
+        if dtype == pl.String:
+            texts.append(col)
+        elif dtype == pl.Null:
+            name = _shown(col)
+            raise InputError(path, f"missing value in column '{name}'", 1, index[col], name)
+        else:  # categorical, list, struct, boolean, dates: not an activation
+            name = _shown(col)
+            raise InputError(path, f"column '{name}' is not numeric ({dtype})", 1, index[col], name)
+    if texts:
+        # CSV text that is all numbers ("nan" and "inf" included) is taken as the numbers,
+        # so that a non-finite value is reported at its own row below: one pass for all
+        numbers = frame.select(pl.col(texts).cast(pl.Float64, strict=False))
+        bad = frame.select(
+            (pl.col(c).is_not_null() & pl.col(c).cast(pl.Float64, strict=False).is_null())
+            for c in texts
+        )
+        bad_any = bad.select(pl.all().any()).row(0)
+        if any(bad_any):
+            col = texts[bad_any.index(True)]
+            row = int(np.flatnonzero(bad.get_column(col).to_numpy())[0]) + 1
+            value = f" ({frame.get_column(col)[row - 1]!r})"
+            name = _shown(col)
             raise InputError(
-                path, f"column '{col}' is not numeric ({dtype}){shown}", row, col_index, col
+                path, f"column '{name}' is not numeric (String){value}", row, index[col], name
             )
+        frame = frame.with_columns(numbers)
     frame = frame.select(pl.all().cast(pl.Float64))
-    for col_index, col in enumerate(frame.columns, start=1):
-        x = frame.get_column(col).to_numpy()
-        if frame.get_column(col).null_count():
+    nulls = frame.null_count().row(0)
+    values = frame.to_numpy()  # rows x columns, nulls as NaN
+    bad = ~np.isfinite(values)
+    bad_columns = np.flatnonzero(bad.any(axis=0))
+    if bad_columns.size:
+        j = int(bad_columns[0])
+        col = frame.columns[j]
+        name = _shown(col)
+        if nulls[j]:
             row = int(np.flatnonzero(frame.get_column(col).is_null().to_numpy())[0])
-            raise InputError(path, f"missing value in column '{col}'", row + 1, col_index, col)
-        bad = ~np.isfinite(x)
-        if bad.any():
-            row = int(np.flatnonzero(bad)[0])
-            raise InputError(
-                path, f"non-finite value {x[row]} in column '{col}'", row + 1, col_index, col
-            )
+            raise InputError(path, f"missing value in column '{name}'", row + 1, j + 1, name)
+        row = int(np.flatnonzero(bad[:, j])[0])
+        raise InputError(
+            path, f"non-finite value {values[row, j]} in column '{name}'", row + 1, j + 1, name
+        )
     time = frame.get_column("time").to_numpy()
     time_col = frame.columns.index("time") + 1
     steps = np.diff(time)

@@ -9,7 +9,14 @@ Policy (the rules say which facts are exclusive or in conflict; this says what h
   rejected, with the reason;
 - derived facts (``infer`` rules, e.g. ``At(d) ⇒ CloseTo(r)``) come and go with their
   premises;
-- nothing here raises on a conflict: every change returns its events.
+- nothing here raises on a conflict: every change returns its events (an atom with the
+  wrong number of arguments, ``InRoom(rooma, roomb)``, is a ``rejected`` event too).
+
+Every path in goes through the same checks: ``add_hypothesis`` and ``assert_external``
+(the recognizer, localization, the executor, the shell) through the rules; ``seed``,
+``declare`` and the replay of a log (``apply_event``) refuse what the policy would never
+have let in, an atom of the wrong arity (:class:`AtomError`) or believed facts that
+cannot hold together (:class:`BeliefConflict`).
 
 Times are simulation seconds and never go backwards (an earlier time is taken as the
 latest one seen). A fact is "believed at t" from the event that accepted it to the event
@@ -24,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ddp.beliefbase.atoms import Atom
+from ddp.beliefbase.atoms import Atom, AtomError
 from ddp.beliefbase.query import match_query, parse_query
 from ddp.beliefbase.records import (
     ACCEPTED,
@@ -38,9 +45,37 @@ from ddp.beliefbase.records import (
     History,
     Source,
 )
-from ddp.beliefbase.solver import RuleSolver
+from ddp.beliefbase.signature import Signature
+from ddp.beliefbase.solver import Decision, Limits, RuleSolver
+from ddp.errors import DDPError
 
 DERIVED_GONE = "its premises no longer hold"
+
+
+class BeliefConflict(DDPError, ValueError):
+    """Facts believed together that the rules make exclusive (a log or a seed that breaks
+    the rules): bad input."""
+
+    exit_code = 2
+
+
+def clash_text(decision: Decision) -> str:
+    """``InRoom(rooma) and InRoom(roomb) cannot hold together (group place)``."""
+    if not decision.satisfiable:
+        return "the believed facts violate an integrity constraint of the rules"
+    groups: dict[str, list[Atom]] = {}
+    pairs: set[tuple[Atom, Atom]] = set()
+    for atom, other in decision.clashes:
+        if isinstance(other, str):
+            groups.setdefault(other, []).append(atom)
+        else:
+            pairs.add((min(atom, other), max(atom, other)))
+    texts = [
+        " and ".join(map(str, sorted(members))) + f" cannot hold together ({group})"
+        for group, members in sorted(groups.items())
+    ]
+    texts += [f"{a} and {b} cannot hold together (exclusive)" for a, b in sorted(pairs)]
+    return "; ".join(texts)
 
 
 @dataclass
@@ -73,11 +108,18 @@ class BeliefBase:
     """Ground facts with their times, sources and statuses, kept consistent by clingo.
 
     ``rules`` are domain rules files (the generic policy file is always loaded first);
-    ``atoms`` pre-declares the vocabulary so that no later change needs grounding.
+    ``atoms`` pre-declares the vocabulary so that no later change needs grounding;
+    ``limits`` bound clingo's work (:class:`~ddp.beliefbase.solver.Limits`).
     """
 
-    def __init__(self, rules: Iterable[str | Path] = (), atoms: Iterable[Atom | str] = ()) -> None:
-        self._solver = RuleSolver(rules)
+    def __init__(
+        self,
+        rules: Iterable[str | Path] = (),
+        atoms: Iterable[Atom | str] = (),
+        limits: Limits | None = None,
+    ) -> None:
+        self._solver = RuleSolver(rules, limits)
+        self.signature = Signature(self._solver.arities)
         self.history = History()
         self._believed: dict[Atom, Belief] = {}
         self._derived: dict[Atom, tuple[Atom, ...]] = {}
@@ -89,21 +131,42 @@ class BeliefBase:
     def rule_paths(self) -> list[Path]:
         return list(self._solver.rule_paths)
 
+    def problem(self, atom: Atom | str) -> str | None:
+        """Why ``atom`` cannot be in this belief base (its arity), None if it can."""
+        return self.signature.problem(Atom.parse(atom))
+
     def declare(self, atoms: Iterable[Atom | str]) -> None:
-        """Add atoms to the vocabulary at once (one grounding for all of them)."""
-        self._solver.declare(Atom.parse(a) for a in atoms)
+        """Add atoms to the vocabulary at once (one grounding for all of them); an atom of
+        the wrong arity is an :class:`AtomError`."""
+        parsed = []
+        for item in atoms:
+            atom = Atom.parse(item)
+            problem = self.signature.problem(atom)
+            if problem is not None:
+                raise AtomError(problem)
+            self.signature.add(atom)
+            parsed.append(atom)
+        self._solver.declare(parsed)
 
     def seed(self, atoms: Iterable[Atom | str], time_s: float, source: Source) -> list[Event]:
-        """Assert many facts at once (e.g. the problem's static facts), one solve in all."""
+        """Assert many facts at once (e.g. the problem's static facts), one solve in all;
+        facts that cannot hold together are a :class:`BeliefConflict` (nothing changes)."""
+        atoms = list(dict.fromkeys(Atom.parse(a) for a in atoms))
+        self.declare(atoms)
+        new = [a for a in atoms if a not in self._believed]
+        for atom in new:
+            self._solver.set_believed(atom, True)
+        decision = self._solver.decide(None)
+        if decision.clashes or not decision.satisfiable:
+            for atom in new:
+                self._solver.set_believed(atom, False)
+            raise BeliefConflict(f"cannot seed these facts: {clash_text(decision)}")
         time_s = self._advance(time_s)
-        atoms = [Atom.parse(a) for a in atoms]
-        self._solver.declare(atoms)
         events = []
-        for atom in atoms:
-            if atom not in self._believed:
-                self._believe(atom, time_s, source, None)
-                events.append(Event(time_s, ASSERTED, str(atom), source))
-        events += self._derive(self._solver.decide(None).inferred, time_s)
+        for atom in new:
+            self._believe(atom, time_s, source, None)
+            events.append(Event(time_s, ASSERTED, str(atom), source))
+        events += self._derive(decision.inferred, time_s)
         return self._log(events)
 
     # -- changes -----------------------------------------------------------------------
@@ -140,7 +203,10 @@ class BeliefBase:
     ) -> list[Event]:
         if atom in self._believed:
             return []
-        self._solver.declare([atom])
+        problem = self.signature.problem(atom)
+        if problem is not None:
+            return [Event(time_s, REJECTED, str(atom), source, problem)]
+        self.declare([atom])
         decision = self._solver.decide(atom)
         if not decision.accepted:
             reasons = [
@@ -199,17 +265,23 @@ class BeliefBase:
     ) -> BeliefBase:
         """Rebuild a belief base from logged events (``facts.jsonl``), trusting their decisions."""
         parsed = [e if isinstance(e, Event) else Event.from_json(e) for e in events]
-        base = cls(rules, {Atom.parse(e.fact) for e in parsed})
+        base = cls(rules, dict.fromkeys(Atom.parse(e.fact) for e in parsed))
         for event in parsed:
             base.apply_event(event)
         return base
 
     def apply_event(self, event: Event) -> None:
-        """Apply one logged event as it was decided (no rules consulted)."""
+        """Apply one logged event as it was decided; the rules only check that what it makes
+        believed can hold together (else :class:`BeliefConflict`, nothing changed)."""
         atom = Atom.parse(event.fact)
-        time_s = self._advance(event.time)
         source = event.source or Source.external()
-        self._solver.declare([atom])
+        if event.event == REJECTED and self.signature.problem(atom) is not None:
+            # a run rejects an atom of the wrong arity: recorded, never declared
+            time_s = self._advance(event.time)
+            self.history.record(Event(time_s, event.event, str(atom), source, event.reason))
+            return
+        self.declare([atom])
+        time_s = self._advance(event.time)
         derived = source.kind == "rule"
         if event.event in (ACCEPTED, ASSERTED):
             if derived and atom not in self._believed and atom not in self._derived:
@@ -217,6 +289,14 @@ class BeliefBase:
                 self._derived[atom] = premises
                 self.history.open(Belief(atom, time_s, source))
             elif not derived and atom not in self._believed:
+                self._solver.set_believed(atom, True)
+                decision = self._solver.decide(None)
+                if decision.clashes or not decision.satisfiable:
+                    self._solver.set_believed(atom, False)
+                    raise BeliefConflict(
+                        f"{event.event} {atom} breaks the rules: {clash_text(decision)} "
+                        "(a run retracts the older fact first)"
+                    )
                 self._believe(atom, time_s, source, source.detail.get("fact_time"))
         elif event.event == RETRACTED:
             if atom in self._believed and not derived:

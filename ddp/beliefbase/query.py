@@ -7,7 +7,7 @@ variables (names starting with a capital or ``_``); objects start with a lowerca
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 from lark import Lark, Token, Transformer, UnexpectedInput
@@ -60,6 +60,7 @@ class Literal:
 
     predicate: str
     terms: tuple[Var | str, ...] = ()
+    col: int = field(default=1, compare=False)  # where it starts in its line (1-based)
 
     def __str__(self) -> str:
         return (
@@ -79,6 +80,7 @@ class Command:
     kind: str
     at: float | None = None
     literals: tuple[Literal, ...] = ()
+    at_col: int = 1  # where the time after 'at' starts
 
 
 class _ToData(Transformer):
@@ -88,13 +90,13 @@ class _ToData(Transformer):
 
     def literal(self, items):
         terms = tuple(t for t in items[1:] if t is not None)
-        return Literal(str(items[0]), terms)
+        return Literal(str(items[0]), terms, getattr(items[0], "column", 1) or 1)
 
     def conj(self, items):
         return tuple(items)
 
     def at(self, items):
-        return float(items[0])
+        return (float(items[0]), getattr(items[0], "column", 1) or 1)
 
     def query(self, items):
         return Command("query", None, items[0])
@@ -113,7 +115,9 @@ class _ToData(Transformer):
 
     def line(self, items):
         at, command = items
-        return Command(command.kind, at, command.literals)
+        if at is None:
+            return Command(command.kind, None, command.literals)
+        return Command(command.kind, at[0], command.literals, at[1])
 
 
 @lru_cache(maxsize=1)
@@ -148,21 +152,47 @@ def parse_query(text: str) -> tuple[Literal, ...]:
     return _ToData().transform(_parse(body, "conj"))
 
 
-def match_query(literals: Iterable[Literal], atoms: Iterable[Atom]) -> list[dict[str, str]]:
-    """Every binding of the query's variables that makes all literals believed atoms."""
+MAX_STEPS = 1_000_000  # unifications one query may try
+MAX_BINDINGS = 100_000  # partial answers one query may hold
+
+
+def match_query(
+    literals: Iterable[Literal],
+    atoms: Iterable[Atom],
+    max_steps: int = MAX_STEPS,
+    max_bindings: int = MAX_BINDINGS,
+) -> list[dict[str, str]]:
+    """Every binding of the query's variables that makes all literals believed atoms.
+
+    The work is bounded: more than ``max_steps`` unifications or ``max_bindings`` partial
+    answers is a :class:`QueryError` ("too large"), never a machine out of memory.
+    """
     by_predicate: dict[tuple[str, int], list[Atom]] = {}
     for atom in atoms:
         by_predicate.setdefault((atom.predicate, len(atom.args)), []).append(atom)
     answers: list[dict[str, str]] = [{}]
+    steps = 0
     for literal in literals:
         candidates = by_predicate.get((literal.predicate, len(literal.terms)), [])
-        extended = []
+        steps += len(answers) * len(candidates)
+        if steps > max_steps:
+            raise QueryError(
+                f"the query is too large: more than {max_steps:,} matching steps "
+                "(narrow it: fewer literals, shared variables, objects instead of variables)"
+            )
+        extended: dict[tuple[tuple[str, str], ...], dict[str, str]] = {}
         for binding in answers:
             for atom in candidates:
                 new = _unify(literal, atom, binding)
                 if new is not None:
-                    extended.append(new)
-        answers = extended
+                    extended.setdefault(tuple(sorted(new.items())), new)
+            if len(extended) > max_bindings:
+                raise QueryError(
+                    f"the query is too large: more than {max_bindings:,} partial answers "
+                    "(narrow it: fewer literals, shared variables, objects instead of "
+                    "variables)"
+                )
+        answers = list(extended.values())
     shown = [{k: v for k, v in b.items() if not k.startswith("_")} for b in answers]
     unique = {tuple(sorted(b.items())): b for b in shown}
     return [unique[k] for k in sorted(unique)]

@@ -88,12 +88,10 @@ class Source:
             for chronicle in getattr(chronicles, "chronicles", chronicles):
                 if getattr(chronicle, "name", None) == occurrence.chronicle:
                     gestalts = gestalt_texts(chronicle)
-        dt_s = occurrence.time / occurrence.tick if occurrence.tick else None
         points = dict(occurrence.points)
-        times = {k: round(v * dt_s, 6) for k, v in points.items()} if dt_s else {}
         return cls.chronicle(
             occurrence.chronicle,
-            times or points,
+            points_in_seconds(points, occurrence.tick, occurrence.time),
             gestalts,
             point_ticks=points,
             tick=occurrence.tick,
@@ -109,17 +107,17 @@ class Source:
         return cls("rule", {"premises": [str(p) for p in premises]})
 
     def describe(self) -> str:
-        """One line for ``why``."""
+        """One line for ``why``; times in seconds."""
         d = self.detail
         if self.kind == "chronicle":
-            points = ", ".join(f"{k}={v:g}" for k, v in d.get("points", {}).items())
+            points = ", ".join(f"{k}={_seconds(v)}" for k, v in d.get("points", {}).items())
             text = f"chronicle {d.get('chronicle', '?')}"
             text += f" with witness points {points}" if points else ""
             if d.get("gestalts"):
                 text += "; gestalts: " + "; ".join(d["gestalts"])
             return text
         if self.kind == "localization":  # the domain's details, whatever they are
-            where = ", ".join(f"{k} {v}" for k, v in d.items() if k != "pose")
+            where = _details({k: v for k, v in d.items() if k != "pose"})
             return "localization" + (f": {where}" if where else "")
         if self.kind == "rule":
             return "derived by a rule from " + ", ".join(d.get("premises", []))
@@ -127,7 +125,54 @@ class Source:
             return f"external input (by {d.get('by', 'unknown')})"
         if self.kind == "domain":
             return "the planning problem's initial state"
-        return self.kind + (f" {dict(d)}" if d else "")
+        if self.kind == "executor":
+            text = f"the executor (operator {d.get('operator', '?')})"
+            if d.get("why"):
+                text += f": {d['why']}"
+            rest = _details({k: v for k, v in d.items() if k not in ("operator", "why")})
+            return text + (f"; {rest}" if rest else "")
+        rest = _details(d)
+        return self.kind + (f": {rest}" if rest else "")
+
+
+def points_in_seconds(points: Mapping[str, Any], tick: Any, time_s: Any) -> dict[str, Any]:
+    """Witness points in ticks as seconds, given the recognition point's ``tick`` and its
+    time (the log's time starting at 0); as given if they are not numbers.
+
+    >>> points_in_seconds({"t0": 4, "t1": 8}, 8, 0.2)
+    {'t0': 0.1, 't1': 0.2}
+    """
+    if not all(_is_number(v) for v in points.values()) or not _is_number(tick):
+        return dict(points)
+    if not _is_number(time_s):
+        return dict(points)
+    if tick == 0:  # every point is the recognition point's tick
+        return {k: round(float(time_s), 6) for k in points}
+    dt_s = float(time_s) / float(tick)
+    return {k: round(float(v) * dt_s, 6) for k, v in points.items()}
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _seconds(value: Any) -> str:
+    return f"{value:g} s" if _is_number(value) else str(value)
+
+
+def _details(detail: Mapping[str, Any]) -> str:
+    """``door doora, distance_m 0.58``: details as words, lists and objects flattened."""
+
+    def shown(value: Any) -> str:
+        if isinstance(value, Mapping):
+            return ", ".join(f"{k} {shown(v)}" for k, v in value.items())
+        if isinstance(value, list | tuple):
+            return "[" + ", ".join(shown(v) for v in value) + "]"
+        if isinstance(value, float):
+            return f"{value:g}"
+        return str(value)
+
+    return ", ".join(f"{k} {shown(v)}" for k, v in detail.items())
 
 
 def gestalt_texts(chronicle: Any) -> list[str]:
@@ -181,6 +226,13 @@ def _source_of(row: Mapping[str, Any]) -> Source | None:
     extra = {k: row[k] for k in _SOURCE_KEYS if k in row}
     if raw is None and not extra:
         return None
+    if isinstance(extra.get("points"), Mapping) and "tick" in row:
+        # the recognizer's flat line: points in ticks, kept as point_ticks, shown in seconds
+        ticks = dict(extra["points"])
+        when = row.get("reported_tick") or row["tick"]
+        extra["points"] = points_in_seconds(ticks, when, row.get("time"))
+        if extra["points"] != ticks:
+            extra["point_ticks"] = ticks
     return Source(str(raw or ("chronicle" if "chronicle" in row else "external")), extra)
 
 

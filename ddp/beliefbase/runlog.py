@@ -2,7 +2,9 @@
 
 Belief decisions (accepted, rejected, retracted, asserted) are replayed as they were
 decided. Recognitions that no decision follows (a run without a belief base in its loop)
-are decided now, by the rules, at their logged times.
+are decided now, by the rules, at their logged times. A line the rules refuse (an atom
+of the wrong arity, facts believed together that cannot hold together) is an
+``InputError`` at that line.
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ddp.beliefbase.atoms import Atom
-from ddp.beliefbase.base import BeliefBase
+from ddp.beliefbase.atoms import Atom, AtomError
+from ddp.beliefbase.base import BeliefBase, BeliefConflict
 from ddp.beliefbase.records import ACCEPTED, EVENTS, RECOGNIZED, REJECTED, Event, Source
+from ddp.beliefbase.solver import Limits
 from ddp.errors import InputError
 from ddp.tomlfile import read_text
 
@@ -71,6 +74,13 @@ def fact_events(path: str | Path, warnings: list[str] | None = None) -> list[Eve
     """The belief events of a ``facts.jsonl`` (lines of other kinds are skipped); a time
     that is not a finite number, or earlier than the line before's, is an InputError at
     its line."""
+    return [event for _, event in numbered_fact_events(path, warnings)]
+
+
+def numbered_fact_events(
+    path: str | Path, warnings: list[str] | None = None
+) -> list[tuple[int, Event]]:
+    """:func:`fact_events` with each event's 1-based line number."""
     events = []
     last = -math.inf
     for number, row in read_jsonl_lines(path, warnings):
@@ -90,9 +100,10 @@ def fact_events(path: str | Path, warnings: list[str] | None = None) -> list[Eve
         try:
             time_s = float(row["time"])
             Atom.parse(str(row["fact"]))
+            event = Event.from_json({**row, "time": time_s})
         except (KeyError, TypeError, ValueError) as exc:
             raise InputError(path, f"bad event: {exc}", number, 1) from None
-        events.append(Event.from_json({**row, "time": time_s}))
+        events.append((number, event))
     return events
 
 
@@ -127,30 +138,59 @@ class Run:
     warnings: list[str] = field(default_factory=list)  # e.g. a crash-cut last line dropped
 
 
-def replay(events: Iterable[Event], rules: Iterable[str | Path] = ()) -> BeliefBase:
+def replay(
+    events: Iterable[Event],
+    rules: Iterable[str | Path] = (),
+    path: str | Path | None = None,
+    lines: list[int] | None = None,
+    limits: Limits | None = None,
+) -> BeliefBase:
     """A belief base from logged events.
 
     Decisions are applied as logged; a ``recognized`` hypothesis that no decision about
     the same fact at the same time follows (a run whose loop had no belief base, or only
-    localization in it) is decided now by the rules, at its logged time.
+    localization in it) is decided now by the rules, at its logged time. An event the
+    rules refuse is an ``InputError`` at ``path`` and its line (``lines[i]`` for the
+    i-th event, else i + 1).
     """
     events = list(events)
+
+    def located(index: int, exc: Exception) -> InputError:
+        line = lines[index] if lines is not None else index + 1
+        return InputError(path, str(exc), line, 1)
+
     decided = {(e.fact, e.time) for e in events if e.event in (ACCEPTED, REJECTED)}
-    base = BeliefBase(rules, {Atom.parse(e.fact) for e in events})
-    for event in events:
-        if event.event == RECOGNIZED and (event.fact, event.time) not in decided:
-            source = event.source or Source("chronicle")
-            base.add_hypothesis(event.fact, event.time, source, source.detail.get("fact_time"))
-        else:
-            base.apply_event(event)
+    base = BeliefBase(rules, limits=limits)
+    vocabulary: dict[Atom, None] = {}
+    for index, event in enumerate(events):  # the arities first, each at its line
+        atom = Atom.parse(event.fact)
+        problem = base.signature.problem(atom)
+        if problem is not None:
+            if event.event in (RECOGNIZED, REJECTED):  # evidence: rejected, as in a run
+                continue
+            raise located(index, AtomError(problem))
+        base.signature.add(atom)
+        vocabulary[atom] = None
+    base.declare(vocabulary)  # one grounding for all of them
+    for index, event in enumerate(events):
+        try:
+            if event.event == RECOGNIZED and (event.fact, event.time) not in decided:
+                source = event.source or Source("chronicle")
+                base.add_hypothesis(event.fact, event.time, source, source.detail.get("fact_time"))
+            else:
+                base.apply_event(event)
+        except (AtomError, BeliefConflict) as exc:
+            raise located(index, exc) from None
     return base
 
 
-def load_run(run_dir: str | Path, rules: Iterable[str | Path] = ()) -> Run:
+def load_run(
+    run_dir: str | Path, rules: Iterable[str | Path] = (), limits: Limits | None = None
+) -> Run:
     """The belief base and plan log of a run directory (``facts.jsonl`` required).
 
     Rules files are ``rules`` plus those ``run.json`` lists under ``"rules"`` (relative
-    to the run directory).
+    to the run directory); ``limits`` bound clingo's work on them.
     """
     directory = Path(run_dir)
     facts = directory / "facts.jsonl"
@@ -169,8 +209,14 @@ def load_run(run_dir: str | Path, rules: Iterable[str | Path] = ()) -> Run:
     if not isinstance(listed, list) or not all(isinstance(p, str) for p in listed):
         raise InputError(run_json, "'rules' must be a list of file names (strings)")
     warnings: list[str] = []
-    events = fact_events(facts, warnings)
-    base = replay(events, [*rules, *(directory / p for p in listed)])
+    numbered = numbered_fact_events(facts, warnings)
+    base = replay(
+        [e for _, e in numbered],
+        [*rules, *(directory / p for p in listed)],
+        facts,
+        [n for n, _ in numbered],
+        limits,
+    )
     plans = directory / "plan.jsonl"
     plan_log = PlanLog(read_jsonl(plans, warnings)) if plans.is_file() else None
     return Run(base, plan_log, meta, warnings)

@@ -1,19 +1,23 @@
 """The belief-base shell's core: one line in, the answer text out.
 
 Usable live (``Shell(belief_base, plan_provider)`` inside a running system) and by
-``ddp shell RUN_DIR``. Malformed lines and unknown facts give an ``error: ...`` answer
-and count in ``errors``; nothing raises.
+``ddp shell RUN_DIR``. Malformed lines give an ``error: ...`` answer and count in
+``errors``; nothing raises. So do a predicate the belief base does not know (``Inroom``,
+with a suggestion), a wrong number of arguments, a time after now and a query too large
+to answer (:data:`~ddp.beliefbase.query.MAX_STEPS`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Iterable
 from typing import Any, Protocol
 
 from ddp.beliefbase.atoms import AtomError
 from ddp.beliefbase.base import BeliefBase
-from ddp.beliefbase.query import QueryError, match_query, parse_line
+from ddp.beliefbase.query import Command, Literal, QueryError, match_query, parse_line
 from ddp.beliefbase.records import Event, Source
+from ddp.beliefbase.signature import arity_text
 
 HELP = """\
 Commands (a final '.' is optional; variables start with a capital letter, objects do not):
@@ -47,10 +51,13 @@ class Shell:
         plan_provider: PlanProvider | None = None,
         clock: Callable[[], float] | None = None,
         on_change: Callable[[list[Event]], Any] | None = None,
+        end_s: float | None = None,
     ) -> None:
         """``clock`` gives the current time (default: the belief base's latest change); a
         live shell in a running loop passes the simulation clock, and ``on_change`` so that
-        the loop learns of the facts asserted or retracted here."""
+        the loop learns of the facts asserted or retracted here. ``end_s`` is the end of a
+        recorded run: ``at T`` may ask up to it (default: up to now)."""
+        self.end_s = end_s
         self.belief_base = belief_base
         self.plan_provider = plan_provider
         self.clock = clock
@@ -71,17 +78,56 @@ class Shell:
     def execute(self, line: str) -> str:
         """Run one line; the answer (``error: ...`` for a bad line, ``""`` for nothing)."""
         self.last_error = None
-        text = line.strip()
-        if not text or text.startswith("%"):
+        text = line.rstrip()
+        if not text.strip() or text.lstrip().startswith("%"):
             return ""
         try:
-            return self._run(parse_line(text))
+            command = parse_line(text)
+            self._check(command)
+            return self._run(command)
         except QueryError as exc:
             self.last_error = exc
         except AtomError as exc:  # e.g. an object name that is no identifier
             self.last_error = QueryError(str(exc))
         self.errors += 1
         return f"error: {self.last_error}"
+
+    def _check(self, command: Command) -> None:
+        """Refuse what would answer silently wrong: unknown predicates, wrong arities, the future."""
+        if command.at is not None:
+            now = max(self.time_s, self.end_s or -math.inf)
+            if not math.isfinite(command.at):
+                raise QueryError(f"'at {command.at}' is no time", command.at_col)
+            if command.at > now + 1e-6 * max(1.0, abs(now)):
+                raise QueryError(
+                    f"'at {command.at:g}' is after now ({now:g} s): the belief base knows "
+                    "the past and the present only",
+                    command.at_col,
+                )
+        self.check_literals(command.literals)
+
+    def check_literals(self, literals: Iterable[Literal]) -> None:
+        """A :class:`QueryError` at the first literal whose predicate or arity is unknown."""
+        signature = self.belief_base.signature
+        for literal in literals:
+            arities = signature.arities(literal.predicate)
+            if arities is None:
+                if not literal.terms and (
+                    len(literal.predicate) == 1 or literal.predicate.isupper()
+                ):
+                    raise QueryError(
+                        f"'{literal.predicate}' is a variable, not a fact: ask about "
+                        "facts such as InRoom(X)",
+                        literal.col,
+                    )
+                message = signature.unknown(literal.predicate) or ""
+                raise QueryError(message, literal.col)
+            if len(literal.terms) not in arities:
+                raise QueryError(
+                    f"{literal}: {arity_text(literal.predicate, arities)}, "
+                    f"not {len(literal.terms)}",
+                    literal.col,
+                )
 
     def _run(self, command: Any) -> str:
         bb, at = self.belief_base, command.at

@@ -2,7 +2,8 @@
 
 ``rules/beliefs.lp`` shows ``accepted(F)``, ``rejected(F, G, R)`` (candidate F rejected
 because of G, for reason R), ``displaced(G)`` (a believed atom the candidate replaces)
-and ``infer(H, P)`` (H derived from the premises P). :func:`decode` checks the name and
+, ``infer(H, P)`` (H derived from the premises P) and ``clash(F, G)`` (believed F cannot
+hold together with G: a believed atom, or ``group(K)``). :func:`decode` checks the name and
 the arity; anything else is a :class:`ShownAtomError` (the rules and this module
 disagree: a bug in a rules file, reported as such, never silently dropped).
 
@@ -49,8 +50,14 @@ class Infer:
     premises: clingo.Symbol
 
 
-Shown = Accepted | Rejected | Displaced | Infer
-_ARITY = {"accepted": 1, "rejected": 3, "displaced": 1, "infer": 2}
+@dataclass(frozen=True)
+class Clash:
+    atom: clingo.Symbol
+    other: clingo.Symbol  # a believed atom, or group(K)
+
+
+Shown = Accepted | Rejected | Displaced | Infer | Clash
+_ARITY = {"accepted": 1, "rejected": 3, "displaced": 1, "infer": 2, "clash": 2}
 
 
 def decode(symbol: clingo.Symbol) -> Shown:
@@ -69,4 +76,6 @@ def decode(symbol: clingo.Symbol) -> Shown:
         return Rejected(args[0], args[1], text)
     if symbol.name == "displaced":
         return Displaced(args[0])
+    if symbol.name == "clash":
+        return Clash(args[0], args[1])
     return Infer(args[0], args[1])

@@ -1,7 +1,7 @@
 """The belief-base shell inside ``ddp run``: paused at chosen simulated times, and at the end.
 
 While a paused shell is open simulation time stands still; ``continue`` (or the end of
-input) resumes the run, ``stop`` ends it there. Commands come from the terminal (line
+input, Ctrl-D) resumes the run, ``stop`` ends it there; Ctrl-C clears the line. Commands come from the terminal (line
 editing, history, completion) or, when stdin is not a terminal, one a line from stdin, so
 a live session is scriptable: ``printf '?- CloseTo(X).\\ncontinue\\n' | ddp run … --shell-at 20``.
 """
@@ -21,11 +21,13 @@ CONTINUE, STOP = "continue", "stop"
 class ShellSession:
     """Reads shell lines from the terminal or stdin across several pauses of one run."""
 
-    def __init__(self, core: Any) -> None:
+    def __init__(self, core: Any, prompt: Any = None) -> None:
+        """``prompt``: a prompt_toolkit ``PromptSession`` to read from (a terminal's by
+        default when stdin and stdout are terminals; tests pass one on a pipe)."""
         self.core = core
         self.line_number = 0  # stdin lines read so far, for <stdin>:LINE:COL errors
-        self.interactive = sys.stdin.isatty() and sys.stdout.isatty()
-        self._prompt: Any = None
+        self.interactive = prompt is not None or (sys.stdin.isatty() and sys.stdout.isatty())
+        self._prompt: Any = prompt
 
     def run(self, paused: bool) -> str:
         """Answer lines until ``continue`` / ``stop`` (when paused), ``quit`` or end of input."""
@@ -67,7 +69,9 @@ class ShellSession:
             return self._prompt.prompt(
                 f"[{self.core.time_s:g} s] ", completer=WordCompleter(words, sentence=False)
             )
-        except (EOFError, KeyboardInterrupt):
+        except KeyboardInterrupt:  # Ctrl-C clears the line, as in a terminal's shell
+            return ""
+        except EOFError:  # Ctrl-D leaves
             return None
 
 

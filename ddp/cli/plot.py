@@ -1,4 +1,10 @@
-"""``ddp plot LOG``: draw an activation log like the paper's Fig. 3."""
+"""``ddp plot LOG``: draw an activation log like the paper's Fig. 3.
+
+At most :data:`MAX_PANELS` lanes are drawn (a lane costs a matplotlib axes: hundreds make
+a picture nobody reads, and take minutes): the signals named with ``--signal``, else
+those the chronicles use, then the others in file order, and the command says how many
+were left out. Signal names are drawn as text, never as mathtext (``$\\frac$`` is a name).
+"""
 
 from __future__ import annotations
 
@@ -7,6 +13,8 @@ from pathlib import Path
 import click
 
 from ddp.cli._options import log_and_chronicles
+
+MAX_PANELS = 40
 
 
 @click.command(name="plot")
@@ -20,19 +28,62 @@ from ddp.cli._options import log_and_chronicles
     type=click.Path(dir_okay=False),
     help="Output .png or .svg (default: LOG with .png).",
 )
-def plot(log: str, chronicle_files: tuple[str, ...], out: str | None) -> int:
+@click.option(
+    "--signal",
+    "chosen",
+    multiple=True,
+    help=f"Plot this signal (repeatable; at most {MAX_PANELS}); default: the chronicles' "
+    "signals first, then the others.",
+)
+def plot(
+    log: str, chronicle_files: tuple[str, ...], out: str | None, chosen: tuple[str, ...]
+) -> int:
     """One lane per signal with its hi/lo bands; occurrences with witness points and fact time."""
     from ddp.errors import InputError
     from ddp.logio import read_log
     from ddp.recognizer import load_chronicles, recognize
-    from ddp.recognizer.plot import plot_activations
 
     target = Path(out) if out else Path(log).with_suffix(".png")
     if target.suffix.lower() not in (".png", ".svg"):
         raise InputError(target, f"unknown plot format '{target.suffix}' (expected .png or .svg)")
     activation_log = read_log(log)
+    signals = activation_log.signals
+    if not signals:
+        raise InputError(log, "nothing to plot: the log has no signal, only 'time'")
+    unknown = [s for s in chosen if s not in signals]
+    if unknown:
+        raise InputError(log, f"--signal {unknown[0]!r}: the log has no such column")
+    if len(chosen) > MAX_PANELS:
+        raise InputError(log, f"--signal given {len(chosen)} times: at most {MAX_PANELS} panels")
     chronicles = load_chronicles(chronicle_files) if chronicle_files else None
     occs = recognize(activation_log, chronicles) if chronicles else []
-    plot_activations(activation_log.frame, occs, target, chronicles=chronicles, title=str(log))
-    click.echo(f"{target}: {len(activation_log.signals)} signals, {len(occs)} occurrences")
+    lanes = list(dict.fromkeys(chosen)) or _lanes(signals, chronicles)
+    _draw(activation_log.frame, occs, target, chronicles, lanes, str(log))
+    shown = f"{len(signals)} signals"
+    if len(lanes) < len(signals):
+        shown = (
+            f"{len(lanes)} of {len(signals)} signals (at most {MAX_PANELS} panels; "
+            "choose them with --signal)"
+        )
+    click.echo(f"{target}: {shown}, {len(occs)} occurrences")
     return 0
+
+
+def _lanes(signals: list[str], chronicles) -> list[str]:
+    """At most MAX_PANELS signals: those the chronicles use first, then in file order."""
+    used: list[str] = []
+    for chronicle in chronicles or ():
+        used += [s for s in chronicle.params if s in signals]
+    return list(dict.fromkeys([*used, *signals]))[:MAX_PANELS]
+
+
+def _draw(frame, occurrences, target: Path, chronicles, lanes: list[str], title: str) -> None:
+    import matplotlib
+
+    from ddp.recognizer.plot import plot_activations
+
+    # names and paths are text: "$\frac$" must not go to mathtext (it would raise)
+    with matplotlib.rc_context({"text.parse_math": False}):
+        plot_activations(
+            frame, occurrences, target, chronicles=chronicles, signals=lanes, title=title
+        )

@@ -46,7 +46,7 @@ def test_scripted_session_through_stdin():
     assert blocks[2] == "true."
     assert blocks[3] == "R = rooma, D = doora"
     assert "InRoom(rooma): believed since 28 s" in out
-    assert "chronicle inroom with witness points t0=3, t1=12, t2=16, t3=20, t4=24" in out
+    assert "chronicle inroom with witness points t0=3 s, t1=12 s, t2=16 s, t3=20 s, t4=24 s" in out
     assert "Hi(CloseToDoor)" in out  # the gestalts
     assert "asserted   At(doorb)" in out and "accepted   CloseTo(roomb)" in out
     assert "X = roomb" in out

@@ -6,7 +6,8 @@
 %   candidate(F) (external)  F is the new evidence decided in this solve (at most one)
 % A domain's rules file supplies (in terms of atom/1, candidate/1, believed/1, prior/1,
 % never holds/1 except in infer/2 bodies, so that the program stays stratified):
-%   exclusive(F, G)    F and G cannot hold together; the newer evidence F wins, G is retracted
+%   exclusive(F, G)    F and G cannot hold together (either way round); the newer evidence
+%                      wins: a candidate F retracts a believed G, a candidate G a believed F
 %   group(F, K)        the facts of group K are mutually exclusive (grounds linearly, unlike
 %                      the pairs of exclusive/2); newer evidence wins as for exclusive/2
 %   conflict(F, G, R)  the candidate F cannot be accepted because of G (a believed atom, or
@@ -22,6 +23,7 @@
 
 % what the candidate would override, and what it must be consistent with
 overridden(G) :- candidate(F), believed(G), exclusive(F, G), F != G.
+overridden(G) :- candidate(F), believed(G), exclusive(G, F), F != G.
 candidate_group(K) :- candidate(F), group(F, K).
 overridden(G) :- candidate_group(K), group(G, K), believed(G), not candidate(G).
 prior(G)      :- believed(G), not overridden(G).
@@ -36,7 +38,16 @@ holds(F) :- believed(F), not displaced(F).
 holds(F) :- accepted(F).
 holds(H) :- infer(H, _).
 
+% believed facts that cannot hold together (only a replayed log or a seed that breaks the
+% rules gets here; the policy above never believes both): clash(F, G) for a believed F
+% and G exclusive with it, clash(F, group(K)) for each believed member of a crowded group
+clash(F, G) :- believed(F), believed(G), exclusive(F, G), F != G.
+group_key(K) :- group(_, K).
+crowded(K)  :- group_key(K), #count { F : believed(F), group(F, K) } > 1.
+clash(F, group(K)) :- crowded(K), believed(F), group(F, K).
+
 #show accepted/1.
 #show rejected/3.
 #show displaced/1.
 #show infer/2.
+#show clash/2.
