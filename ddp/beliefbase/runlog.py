@@ -90,7 +90,7 @@ def numbered_fact_events(
                 raise InputError(path, f"'time' must be a number, not {time_s!r}", number, 1)
             if not math.isfinite(time_s):
                 raise InputError(path, f"'time' must be finite, not {time_s}", number, 1)
-            if time_s < last:
+            if time_s < last - 1e-9 * max(1.0, abs(last)):  # not a rounding difference
                 raise InputError(
                     path, f"time {time_s} goes back (the line before says {last})", number, 1
                 )

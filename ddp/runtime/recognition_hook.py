@@ -16,13 +16,13 @@ def occurrence_event(occ: Any) -> dict:
     """A facts.jsonl line for an occurrence (contract: time, event, fact, chronicle, points)."""
     data = occ.to_json(online=True) if hasattr(occ, "to_json") else {}
     event = {
-        "time": float(occ.time),
+        "time": round(float(occ.time), 9),  # as the other events: 157.7, not 157.70000000000002
         "event": BeliefEvent.RECOGNIZED,
         "fact": occ.fact_atom() if hasattr(occ, "fact_atom") else occ.fact,
         "chronicle": occ.chronicle,
         "points": dict(occ.points),
         "tick": int(occ.tick),
-        "fact_time": float(occ.fact_time),
+        "fact_time": round(float(occ.fact_time), 9),
         "source": "chronicle",
     }
     if occ.reported_tick is not None:

@@ -3,6 +3,7 @@ real physics, clingo and Fast Downward; judged by ground truth, not by the robot
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
@@ -76,6 +77,36 @@ def test_the_exit_status_and_run_json_say_what_happened(runs):
 def test_most_errands_are_done(runs):
     done = sum(rc == 0 for rc, _, _ in runs)
     assert done >= len(runs) - 1, [(rc, str(d)) for rc, d, _ in runs]
+
+
+def test_the_tools_read_the_runs_and_replay_finds_what_the_run_recognized(
+    runs, capsys, monkeypatch
+):
+    # a run's own directory is input to replay (with its belief facts) and to the shell;
+    # offline replay finds every InRoom the live run recognized, at the same tick
+    chronicle = str(OFFICE.parents[1] / "chronicles" / "inroom_at.chr")
+    for _, run_dir, _ in runs:
+        live = set()
+        for line in (run_dir / "facts.jsonl").read_text().splitlines():
+            e = json.loads(line)
+            if e["event"] == "recognized" and e["chronicle"] == "InRoomAt":
+                live.add((e["fact"], e["tick"]))
+        assert live, run_dir  # every errand enters a room through its door at least once
+        assert main(["replay", str(run_dir), "-c", chronicle, "--json"]) == 0
+        replayed = {
+            (
+                json.loads(x)["fact"]["name"]
+                + "("
+                + ", ".join(json.loads(x)["fact"]["args"])
+                + ")",
+                json.loads(x)["tick"],
+            )
+            for x in capsys.readouterr().out.splitlines()
+        }
+        assert live <= replayed, (run_dir, live - replayed)
+        monkeypatch.setattr("sys.stdin", io.StringIO("?- InRoom(X).\n"))
+        assert main(["shell", str(run_dir)]) == 0
+        assert capsys.readouterr().err == ""
 
 
 def test_a_room_the_floor_does_not_have_is_an_error_at_the_option(tmp_path, capsys):
