@@ -388,3 +388,29 @@ def test_check_json_reports_a_bad_file_too(tmp_path, capsys):
         "col": 19,
     }
     assert second["ok"] is True and second["file"] == str(INROOM)
+
+
+def test_a_reader_that_goes_away_is_not_a_failure(tmp_path):
+    # `ddp qa LOG --asp | head -1`: the pipe closes while ddp still writes (far more than
+    # a pipe's buffer); that is exit 0, not 1 ("no result") and not a traceback
+    import subprocess
+
+    import numpy as np
+
+    t = np.arange(40_000) * 0.025
+    signals = [(np.sin(t * (1 + k / 7)) > 0).astype(float) for k in range(12)]  # many edges
+    rows = zip(t, *signals, strict=True)
+    header = "time," + ",".join(f"S{k}" for k in range(12))
+    log = tmp_path / "long.csv"
+    log.write_text(header + "\n" + "\n".join(",".join(f"{v:g}" for v in r) for r in rows))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ddp", "qa", str(log), "--asp"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=tmp_path,
+    )
+    assert proc.stdout.readline()  # the first line, then the reader is gone
+    proc.stdout.close()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err.decode()
+    assert b"Traceback" not in err

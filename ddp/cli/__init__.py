@@ -6,6 +6,7 @@ Subcommands live in their own modules and are imported only when invoked, so tha
 
 from __future__ import annotations
 
+import errno
 import importlib
 import os
 import sys
@@ -27,7 +28,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "explain": ("ddp.cli.explain", "explain", "Why a chronicle occurred, or did not, on a log."),
     "compile": ("ddp.cli.compile", "compile_", "Print the ASP program compiled from chronicles."),
     "check": ("ddp.cli.check", "check", "Validate chronicle, arena, PDDL and influence files."),
-    "plan": ("ddp.cli.plan", "plan", "Plan with an off-the-shelf planner (unified-planning)."),
+    "plan": ("ddp.cli.plan", "plan", "Plan with Fast Downward (or another planner), validated."),
     "shell": ("ddp.cli.shell", "shell", "Query a run's belief base interactively."),
     "plot": ("ddp.cli.plot", "plot", "Plot an activation log like the paper's Fig. 3."),
     "sweep": ("ddp.cli.sweep", "sweep", "Run a scenario over floors and seeds, judged by truth."),
@@ -141,6 +142,13 @@ def _main(argv: list[str] | None) -> int:
     except click.exceptions.Abort:
         click.echo("aborted", err=True)
         return 130
+    except SystemExit as exc:
+        # click turns a closed pipe (``ddp qa … | head -1``) into exit 1, "no result";
+        # the reader went away, nothing failed: exit 0 as for BrokenPipeError
+        cause = exc.__context__
+        if isinstance(cause, OSError) and cause.errno == errno.EPIPE:
+            return 0
+        raise
     return rc if isinstance(rc, int) else 0
 
 

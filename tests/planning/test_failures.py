@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import re
+import tempfile
 
 import fast_downward.translate.main as fd_translator
 import pytest
@@ -67,9 +68,14 @@ def test_a_bug_in_the_reader_is_a_bug_not_exit_2(tmp_path, monkeypatch, capsys):
     # pyperplan: a planner that plans through unified-planning's reader
     domain, problem = fresh_office(tmp_path)
     monkeypatch.setattr(PDDLReader, "parse_problem", raising(AttributeError("bug")))
+    reports = tmp_path / "reports"  # the bug report goes here, not into the system's /tmp
+    reports.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(reports))
     assert main(["plan", str(domain), str(problem), "--planner", "pyperplan"]) == 3
     err = capsys.readouterr().err
     assert "internal error" in err and "AttributeError: bug" in err
+    (report,) = reports.glob("ddp-bug-*.txt")
+    assert "AttributeError: bug" in report.read_text()
 
 
 def test_a_real_syntax_error_is_file_line_col_and_exit_2(tmp_path, capsys):
