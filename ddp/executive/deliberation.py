@@ -31,7 +31,10 @@ the executor's decisions to ``plan.jsonl``, each line as it happens.
 
 from __future__ import annotations
 
+import difflib
+import math
 import os
+import re
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -40,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from ddp.beliefbase.atoms import Atom
+from ddp.beliefbase.atoms import Atom, AtomError
 from ddp.beliefbase.base import BeliefBase
 from ddp.beliefbase.records import ACCEPTED, ASSERTED, RECOGNIZED, RETRACTED, Event, Source
 from ddp.executive.executor import (
@@ -128,38 +131,125 @@ class DeliberationConfig:
                 Atom.parse(g)
             except ValueError as exc:
                 raise table.error("goal", f"bad goal {g!r}: {exc}") from None
+        domain = path("domain", raw.domain)
+        _check_planner(table, raw.planner)
+        parameters = _operator_parameters(domain)
         timeouts = table.sub("timeouts")
         for k, v in raw.timeouts.items():
-            if isinstance(v, bool) or not isinstance(v, int | float) or v <= 0:
-                raise timeouts.error(k, f"time-out of {k} must be a positive number of seconds")
+            _check_operator(timeouts, k, parameters)
+            if not _is_time(v):
+                raise timeouts.error(k, f"time-out of {k} {_NOT_A_TIME}, not {v!r}")
+        on_failure = table.sub("on_failure")
+        failure_beliefs: dict[str, list[str]] = {}
+        for k, v in raw.on_failure.items():
+            _check_operator(on_failure, k, parameters)
+            templates = [str(a) for a in (v if isinstance(v, list) else [v])]
+            for template in templates:
+                _check_failure_belief(on_failure, k, template, parameters[k])
+            failure_beliefs[str(k)] = templates
+        if not _is_time(raw.default_timeout_s):
+            raise table.error(
+                "default_timeout_s",
+                f"'default_timeout_s' {_NOT_A_TIME}, not {raw.default_timeout_s!r}",
+            )
+        if raw.max_replans < 0:
+            raise table.error("max_replans", "'max_replans' must be 0 or more")
+        if raw.failure_tries < 1:
+            raise table.error("failure_tries", "'failure_tries' must be at least 1")
+        limit = raw.plan_timeout_s
+        if limit is True or (limit is not False and not _is_time(limit)):
+            raise table.error(
+                "plan_timeout_s",
+                f"'plan_timeout_s' {_NOT_A_TIME} (or false: no limit), not {limit!r}",
+            )
         executor = ExecutorConfig(
             timeouts_s={
                 **(default_timeouts_s or {}),
                 **{str(k): float(v) for k, v in raw.timeouts.items()},
             },
             default_timeout_s=raw.default_timeout_s,
-            failure_beliefs={
-                str(k): [str(a) for a in (v if isinstance(v, list) else [v])]
-                for k, v in raw.on_failure.items()
-            },
+            failure_beliefs=failure_beliefs,
             max_replans=raw.max_replans,
             failure_tries=raw.failure_tries,
         )
-        if raw.failure_tries < 1:
-            raise table.error("failure_tries", "'failure_tries' must be at least 1")
-        limit = raw.plan_timeout_s
         return cls(
-            domain=path("domain", raw.domain),
+            domain=domain,
             problem=path("problem", raw.problem),
             influence=path("influence", raw.influence),
             goal=goal,
             rules=rules,
             planner=raw.planner,
-            plan_timeout_s=float(limit) if limit and limit is not True else None,
+            plan_timeout_s=None if limit is False else float(limit),
             stop=raw.stop,
             executor=executor,
             localization=localization(table) if localization is not None else None,
         )
+
+
+_NOT_A_TIME = "must be a positive number of seconds (finite, above 0)"
+
+
+def _is_time(value: Any) -> bool:
+    """A duration in seconds: a finite number above 0 (not a bool, not NaN)."""
+    return (
+        not isinstance(value, bool)
+        and isinstance(value, int | float)
+        and math.isfinite(value)
+        and value > 0
+    )
+
+
+def _suggest(name: str, known: list[str]) -> str:
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _check_planner(table: Table, planner: str) -> None:
+    """The planner is one the registry knows (``ddp plan --planner list``)."""
+    from ddp.planning import list_planners
+
+    names = list_planners()
+    if planner not in names:
+        raise table.error(
+            "planner",
+            f"unknown planner '{planner}'{_suggest(planner, names)}; available: {', '.join(names)}",
+        )
+
+
+def _operator_parameters(domain: Path) -> dict[str, list[str]]:
+    """The domain's operator schemas and their parameter names (without ``?``)."""
+    from ddp.planning import read_domain
+
+    return {a.name: [p.name for p in a.parameters] for a in read_domain(domain).actions}
+
+
+def _check_operator(table: Table, key: str, parameters: Mapping[str, list[str]]) -> None:
+    if key not in parameters:
+        known = list(parameters)
+        raise table.error(
+            key,
+            f"'{key}' is not an operator of the domain{_suggest(key, known)}; "
+            f"its operators: {', '.join(known)}",
+        )
+
+
+_VARIABLE = re.compile(r"\?[A-Za-z0-9_-]*")
+
+
+def _check_failure_belief(table: Table, key: str, template: str, names: list[str]) -> None:
+    """A failure belief of operator ``key``: an atom whose ``?name``s are its parameters."""
+    params = ", ".join(f"?{n}" for n in names) or "none"
+    for variable in _VARIABLE.findall(template):
+        if variable[1:] not in names:
+            raise table.error(
+                key,
+                f"failure belief {template!r} of {key}: '{variable}' is not a parameter "
+                f"of {key} (its parameters: {params})",
+            )
+    try:
+        Atom.parse(_VARIABLE.sub("x", template))
+    except AtomError as exc:
+        raise table.error(key, f"bad failure belief {template!r} of {key}: {exc}") from None
 
 
 class ProblemPlanner:

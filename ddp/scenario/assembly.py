@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from ddp.errors import OUTPUT_ERRNOS, InputError, OutputError
+from ddp.errors import OUTPUT_ERRNOS, DDPError, InputError, OutputError
 from ddp.executive.deliberation import Deliberation, DeliberationConfig
 from ddp.executive.localization import Setting
 from ddp.runtime.behavior import BehaviorDefinitionError
@@ -98,7 +98,10 @@ class Parts:
         write run.json: first with status ``running``, at the end with the outcome (each
         time atomically). Ctrl-C, however often, ends the run with run.json written. An
         output that cannot be written (a full disk) is an :class:`OutputError` naming
-        what was kept; the loop result and run.json's content."""
+        what was kept; any other error that ends the run (a :class:`DDPError` found
+        mid-run, a bug) writes run.json with status ``failed`` and the error as its
+        ``stop_reason``, then propagates (the logs so far stay). The loop result and
+        run.json's content."""
         from ddp.scenario.results import write_run_json, write_run_started
 
         secs = float(seconds if seconds is not None else self.scenario.seconds)
@@ -111,20 +114,42 @@ class Parts:
                 return result, write_run_json(self, result)
             except OSError as exc:
                 if exc.errno not in OUTPUT_ERRNOS:
+                    self._write_failed(_reason(exc))
                     raise
                 raise OutputError.from_os_error(exc, self.run_dir, self._failed(exc)) from exc
+            except Exception as exc:  # a DDPError mid-run (bad input found late), a bug
+                self._write_failed(_reason(exc))
+                raise
+
+    def _write_failed(self, reason: str) -> None:
+        """run.json with status ``failed`` and ``reason`` (its stop reason), if it can be
+        written; the hooks' summaries too when they can still be taken."""
+        from ddp.scenario.results import write_json_atomic, write_run_json
+
+        state = self.loop.state
+        result = LoopResult(state.tick, state.time_s, RunStatus.FAILED, f"error: {reason}", {})
+        try:
+            write_run_json(self, result)
+        except Exception:  # a hook's summary failed too: the outcome alone
+            meta = {
+                "scenario": self.scenario.name,
+                "seed": self.seed,
+                "seconds": state.time_s,
+                "status": RunStatus.FAILED,
+                "summary": {
+                    "ticks": state.tick,
+                    "time_s": state.time_s,
+                    "stop_reason": result.stop_reason,
+                    "warnings": self.warnings,
+                },
+            }
+            with contextlib.suppress(Exception):  # the disk is full: run.json stays "running"
+                write_json_atomic(self.run_dir / "run.json", meta)
 
     def _failed(self, exc: OSError) -> str:
         """After an output error: run.json says ``failed`` if it still can be written;
         what the run directory keeps, for the message."""
-        from ddp.scenario.results import write_run_json
-
-        state = self.loop.state
-        result = LoopResult(
-            state.tick, state.time_s, RunStatus.FAILED, f"error: {exc.strerror or exc}", {}
-        )
-        with contextlib.suppress(Exception):  # the disk is full: run.json stays "running"
-            write_run_json(self, result)
+        self._write_failed(exc.strerror or str(exc))
         kept = [
             name
             for name in (
@@ -159,6 +184,15 @@ class Parts:
     def ticks(self, seconds: float | None = None) -> int:
         secs = float(seconds if seconds is not None else self.scenario.seconds)
         return round(secs / self.world.dt_s)
+
+
+def _reason(exc: BaseException) -> str:
+    """An error that ended a run, for run.json: a DD&P error as the CLI reports it."""
+    if isinstance(exc, DDPError):
+        return str(exc)
+    if isinstance(exc, OSError):
+        return exc.strerror or str(exc)
+    return f"{type(exc).__name__}: {exc}"
 
 
 def build(

@@ -3,9 +3,13 @@
 - Without ``--out`` a run gets a new directory: ``runs/<scenario>-seed<N>``, or the first
   free of ``…-2``, ``…-3``, … (``os.mkdir`` decides, so two runs never share one).
 - An explicit ``--out`` must not exist, or be empty; one that holds a run is refused
-  unless ``overwrite``, and then emptied only after the run's input was validated
-  (:func:`ddp.scenario.prepare` does that), never if it does not look like a run
-  directory (no ``run.json``, no lock file): ``--out ~ --overwrite`` empties nothing.
+  unless ``overwrite``, and then only the files a run writes (:data:`RUN_FILES`, their
+  temporary ``.NAME.tmp``/``.NAME.partial``) are removed, after the run's input was
+  validated (:func:`ddp.scenario.prepare` does that). A directory is a run only if its
+  ``run.json`` is a run's (JSON with a known ``status``), or it holds nothing but a lock
+  file and run files (a run cut short); anything else in it (a user's ``notes.txt``, a
+  folder) is refused, with or without ``overwrite``, naming it: ``--out ~ --overwrite``
+  empties nothing.
 - A lock (``fcntl.flock`` on ``.ddp-run.lock`` in the directory, released when the run
   ends or its process dies) keeps a second run out while one is writing.
 - A claim whose run never started (bad input, Ctrl-C during assembly) is
@@ -16,7 +20,9 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import json
 import os
+import re
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +30,10 @@ from pathlib import Path
 from ddp.errors import InputError
 
 LOCK_NAME = ".ddp-run.lock"
-# what a run writes (a directory with only these and a lock file is a run cut short)
+# the pictures of a run (ddp.scenario.pictures)
+PICTURES = frozenset({"activations.png", "trajectory.png", "trajectory.gif"})
+# what a run writes: the only files ``overwrite`` removes (a directory with only these
+# and a lock file is a run cut short)
 RUN_FILES = frozenset(
     {
         "run.json",
@@ -35,11 +44,13 @@ RUN_FILES = frozenset(
         "truth.arrows",
         "activations.parquet",
         "truth.parquet",
-        "activations.png",
-        "trajectory.png",
-        "trajectory.gif",
+        *PICTURES,
     }
 )
+# the temporary files of an atomic write of a run file, left by a run that was killed:
+# ``.run.json.tmp`` (results.write_json_atomic), ``.truth.parquet.partial`` (the recorder)
+_TEMPORARY = re.compile(r"\.(?P<name>.+)\.(?:tmp|partial)\Z")
+SHOWN = 5  # foreign entries named in a refusal
 MAX_SUFFIX = 10_000  # runs/<name>-seed<N>-<k>: give up (an error) after this many
 
 
@@ -49,6 +60,29 @@ def _error(path: Path | str, message: str) -> InputError:
 
 def _os_reason(exc: OSError) -> str:
     return exc.strerror or str(exc)
+
+
+def is_run_file(path: Path) -> bool:
+    """``path`` is a file a run writes (by its name, and a file, not a folder)."""
+    m = _TEMPORARY.match(path.name)
+    name = m.group("name") if m else path.name
+    return name in RUN_FILES and path.is_file() and not path.is_symlink()
+
+
+def holds_run_json(path: Path) -> bool:
+    """``path/run.json`` is a run's: a JSON object whose ``status`` is a run status."""
+    from ddp.runtime.loop import RunStatus
+
+    try:
+        meta = json.loads((path / "run.json").read_bytes())
+    except (OSError, ValueError):  # unreadable, not UTF-8, not JSON
+        return False
+    return isinstance(meta, dict) and meta.get("status") in set(RunStatus)
+
+
+def _names(entries: list[str]) -> str:
+    shown = ", ".join(entries[:SHOWN])
+    return f"{shown}, …" if len(entries) > SHOWN else shown
 
 
 @dataclass
@@ -66,15 +100,13 @@ class RunDirectory:
         return self._fd is not None
 
     def clear(self) -> None:
-        """Remove the earlier run's files (everything but the lock); for ``overwrite``."""
+        """Remove the files a run writes (:data:`RUN_FILES` and their temporary files),
+        nothing else; for ``overwrite`` (the claim refused a directory with more)."""
         for entry in os.scandir(self.path):
-            if entry.name == LOCK_NAME:
+            if entry.name == LOCK_NAME or not is_run_file(Path(entry.path)):
                 continue
             try:
-                if entry.is_dir(follow_symlinks=False):
-                    shutil.rmtree(entry.path)
-                else:
-                    os.unlink(entry.path)
+                os.unlink(entry.path)
             except OSError as exc:
                 raise _error(
                     self.path, f"cannot remove '{entry.name}': {_os_reason(exc)}"
@@ -182,6 +214,21 @@ def claim_new(default: Path) -> RunDirectory:
     raise _error(default, f"{MAX_SUFFIX} run directories of this name exist; pass --out")
 
 
+def _not_a_run(path: Path, entries: list[str], foreign: list[str], had_lock: bool) -> str:
+    """Why ``overwrite`` may not empty ``path``, naming what is in the way."""
+    advice = "--overwrite removes only the files a run writes"
+    if foreign and (holds_run_json(path) if "run.json" in entries else had_lock):
+        return (
+            f"holds a run and files no run writes ({_names(foreign)}); "
+            f"{advice}: move them, or choose another --out"
+        )
+    why = "its run.json is not a run's" if "run.json" in entries else "no run.json"
+    return (
+        f"is not a run directory ({why}) and is not empty ({_names(foreign or entries)}); "
+        f"{advice}: choose another --out"
+    )
+
+
 def claim_named(out: Path | str, overwrite: bool = False) -> RunDirectory:
     """``--out DIR``: new, empty, or (with ``overwrite``) a run directory to replace."""
     if str(out).strip() == "":
@@ -210,20 +257,19 @@ def claim_named(out: Path | str, overwrite: bool = False) -> RunDirectory:
     claim = RunDirectory(path, created=created, made_parents=made, _fd=fd)
     entries = _entries(path)
     if entries:
-        is_run = "run.json" in entries or (
-            had_lock and all(e in RUN_FILES or e.startswith(".") for e in entries)
-        )
+        foreign = [e for e in entries if not is_run_file(path / e)]
+        # a run's run.json, else (a run cut short before it) the lock file of one
+        is_run = not foreign and (holds_run_json(path) if "run.json" in entries else had_lock)
         if not overwrite or not is_run:
             if not had_lock:  # leave the directory as it was
                 with contextlib.suppress(OSError):
                     os.unlink(path / LOCK_NAME)
             claim.release()
-        if not overwrite:
-            what = "holds a run" if is_run else f"is not empty ({', '.join(entries[:3])}, …)"
-            raise _error(path, f"{what}; pass --overwrite to replace it, or choose another --out")
         if not is_run:
+            raise _error(path, _not_a_run(path, entries, foreign, had_lock))
+        if not overwrite:
             raise _error(
-                path, "is not a run directory (no run.json); --overwrite empties only runs"
+                path, "holds a run; pass --overwrite to replace it, or choose another --out"
             )
         claim.holds_run = True
     return claim

@@ -149,16 +149,27 @@ def validate(
     floors: list[str | Path | None] = list(arenas) or [None]
     with tempfile.TemporaryDirectory(prefix="ddp-sweep-check-") as tmp:
         for k, arena in enumerate(floors):
-            parts = prepare(
-                scenario,
-                seed=seed,
-                out=Path(tmp) / f"check{k}",
-                arena=arena,
-                errands=deliveries,
-                record=False,
-            )
+            try:
+                parts = prepare(
+                    scenario,
+                    seed=seed,
+                    out=Path(tmp) / f"check{k}",
+                    arena=arena,
+                    errands=deliveries,
+                    record=False,
+                )
+            except InputError as exc:
+                raise _on_floor(exc, arena, len(floors)) from None
             parts.discard()
     return name
+
+
+def _on_floor(exc: InputError, arena: str | Path | None, floors: int) -> InputError:
+    """With several floors, an error that one floor's run found names that floor's file
+    (``--deliver letter1=roomd``: a room one floor has and another has not)."""
+    if arena is None or floors < 2 or str(arena) in exc.message or str(arena) == str(exc.path):
+        return exc
+    return InputError(exc.path, f"{exc.message} (on floor {arena})", exc.line, exc.col, exc.column)
 
 
 def claim_sweep_dir(out: str | Path | None, scenario_name: str) -> Path:

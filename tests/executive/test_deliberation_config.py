@@ -143,3 +143,85 @@ def test_failure_tries_is_read_and_checked(tmp_path) -> None:
     with pytest.raises(InputError, match="at least 1") as err:
         deliberation_config(load_scenario(folder))
     assert err.value.line == line_of(folder, "failure_tries")
+
+
+PLANNER = 'planner = "fast-downward"'
+
+
+@pytest.mark.parametrize(
+    ("replace", "start", "message"),
+    [
+        (
+            (PLANNER, 'planner = "fastdownward"'),
+            "planner",
+            "unknown planner 'fastdownward' (did you mean 'fast-downward'?); available: ",
+        ),
+        (("go-in-rm = 40.0", "go-in-rm = nan"), "go-in-rm", "time-out of go-in-rm must be"),
+        (("go-in-rm = 40.0", "go-in-rm = inf"), "go-in-rm", "time-out of go-in-rm must be"),
+        (("go-in-rm = 40.0", "go-in-rm = 0"), "go-in-rm", "time-out of go-in-rm must be"),
+        ((PLANNER, f"{PLANNER}\nplan_timeout_s = -1"), "plan_timeout_s", "'plan_timeout_s'"),
+        ((PLANNER, f"{PLANNER}\nplan_timeout_s = nan"), "plan_timeout_s", "'plan_timeout_s'"),
+        ((PLANNER, f"{PLANNER}\nplan_timeout_s = 0"), "plan_timeout_s", "'plan_timeout_s'"),
+        ((PLANNER, f"{PLANNER}\nmax_replans = -3"), "max_replans", "'max_replans' must be"),
+        ((PLANNER, f"{PLANNER}\ndefault_timeout_s = -1"), "default_timeout_s", "must be"),
+        ((PLANNER, f"{PLANNER}\ndefault_timeout_s = nan"), "default_timeout_s", "finite"),
+        (
+            ("go-in-rm = 40.0", "go-in-room = 40.0"),
+            "go-in-room",
+            "'go-in-room' is not an operator of the domain (did you mean 'go-in-rm'?); "
+            "its operators: go-to-door, go-in-rm, leave-rm, pick-up, deliver",
+        ),
+        (
+            ('go-in-rm = ["Blocked(?d)"]', 'go-in-room = ["Blocked(?d)"]'),
+            "go-in-room",
+            "'go-in-room' is not an operator of the domain (did you mean 'go-in-rm'?)",
+        ),
+        (
+            ('go-in-rm = ["Blocked(?d)"]', 'go-in-rm = ["Blocked(?x)"]'),
+            'go-in-rm = ["Blocked',
+            "'?x' is not a parameter of go-in-rm (its parameters: ?r, ?d)",
+        ),
+        (
+            ('go-in-rm = ["Blocked(?d)"]', 'go-in-rm = ["Blocked(?d"]'),
+            'go-in-rm = ["Blocked',
+            "bad failure belief 'Blocked(?d' of go-in-rm: not a ground atom",
+        ),
+    ],
+)
+def test_bad_deliberation_values_are_located(tmp_path, replace, start, message) -> None:
+    folder = mission_copy(tmp_path, replace=replace)
+    with pytest.raises(InputError) as err:
+        deliberation_config(load_scenario(folder))
+    assert message in str(err.value)
+    assert err.value.path == folder / "scenario.toml"
+    assert err.value.line == line_of(folder, start)
+
+
+def test_good_deliberation_limits_are_read(tmp_path) -> None:
+    extra = f"{PLANNER}\nplan_timeout_s = 5\nmax_replans = 0\ndefault_timeout_s = 12.5"
+    folder = mission_copy(tmp_path, replace=(PLANNER, extra))
+    config = deliberation_config(load_scenario(folder))
+    assert config.plan_timeout_s == 5.0
+    assert config.executor.max_replans == 0
+    assert config.executor.default_timeout_s == 12.5
+    folder = mission_copy(
+        tmp_path / "nolimit", replace=(PLANNER, f"{PLANNER}\nplan_timeout_s = false")
+    )
+    assert deliberation_config(load_scenario(folder)).plan_timeout_s is None
+
+
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_bad_planner_is_found_before_anything_is_written(tmp_path, capsys, command) -> None:
+    from ddp.cli import main
+
+    folder = mission_copy(tmp_path, replace=(PLANNER, 'planner = "fastdownward"'))
+    out = tmp_path / "out"
+    toml = str(folder / "scenario.toml")
+    args = [toml] if command == "check" else [str(folder), "--out", str(out), "--no-plots"]
+    rc = main([command, *args])
+    err = capsys.readouterr().err
+    assert rc == 2
+    line = line_of(folder, "planner")
+    assert f"{folder / 'scenario.toml'}:{line}:1: unknown planner 'fastdownward'" in err
+    assert "fast-downward" in err and "Traceback" not in err
+    assert not out.exists()

@@ -259,3 +259,85 @@ def test_the_lock_file_is_the_only_extra(tmp_path):
     assert run("--out", str(out)) == 0
     names = {p.name for p in out.iterdir()}
     assert names == {LOCK_NAME, "run.json", "facts.jsonl", "activations.parquet", "truth.parquet"}
+
+
+@pytest.mark.parametrize("extra", [[], ["--overwrite"]], ids=["plain", "overwrite"])
+def test_a_run_with_a_users_file_is_never_emptied(tmp_path, capsys, extra):
+    out = tmp_path / "run"
+    assert run("--out", str(out)) == 0
+    (out / "notes.txt").write_text("my notes")
+    (out / "figures").mkdir()
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    capsys.readouterr()
+    assert run("--out", str(out), "--seed", "5", *extra) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(
+        f"{out}:1:1: run directory: holds a run and files no run writes (figures, notes.txt); "
+        "--overwrite removes only the files a run writes"
+    )
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+    assert (out / "figures").is_dir() and meta(out)["seed"] == 0
+
+
+@pytest.mark.parametrize(
+    ("content", "why"),
+    [
+        ("not json", "its run.json is not a run's"),
+        ('{"status": "bogus"}', "its run.json is not a run's"),
+        ("[1, 2]", "its run.json is not a run's"),
+    ],
+)
+def test_a_run_json_that_is_not_a_runs_is_no_run(tmp_path, capsys, content, why):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "run.json").write_text(content)
+    (out / "facts.jsonl").write_text("my facts\n")
+    for extra in ([], ["--overwrite"]):
+        assert run("--out", str(out), *extra) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(
+            f"{out}:1:1: run directory: is not a run directory ({why}) and is not empty "
+            "(facts.jsonl, run.json); --overwrite removes only the files a run writes"
+        )
+    assert (out / "run.json").read_text() == content
+    assert (out / "facts.jsonl").read_text() == "my facts\n"
+    assert sorted(os.listdir(out)) == ["facts.jsonl", "run.json"]  # no lock file left
+
+
+def test_a_folder_named_like_a_run_file_is_not_one(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert run("--out", str(out)) == 0
+    (out / "trajectory.png").mkdir()
+    (out / "trajectory.png" / "mine.png").write_text("mine")
+    assert run("--out", str(out), "--overwrite") == 2
+    assert "holds a run and files no run writes (trajectory.png)" in capsys.readouterr().err
+    assert (out / "trajectory.png" / "mine.png").read_text() == "mine"
+
+
+def test_overwrite_removes_the_run_files_pictures_and_temporaries(tmp_path):
+    out = tmp_path / "run"
+    assert run("--out", str(out)) == 0
+    for name in ("activations.png", "trajectory.png", "trajectory.gif", "plan.jsonl"):
+        (out / name).write_bytes(b"old")
+    for name in (".run.json.tmp", ".truth.parquet.partial"):
+        (out / name).write_bytes(b"old")
+    assert run("--out", str(out), "--seed", "5", "--overwrite") == 0
+    assert meta(out)["seed"] == 5
+    names = {p.name for p in out.iterdir()}
+    assert names == {LOCK_NAME, "run.json", "facts.jsonl", "activations.parquet", "truth.parquet"}
+
+
+def test_clear_removes_only_run_files(tmp_path):
+    from ddp.scenario.rundir import RUN_FILES
+
+    out = tmp_path / "run"
+    out.mkdir()
+    claim = claim_named(out)
+    try:
+        for name in RUN_FILES:
+            (out / name).write_text("x")
+        (out / "late.txt").write_text("appeared after the claim")
+        claim.clear()
+    finally:
+        claim.release()
+    assert sorted(os.listdir(out)) == sorted([LOCK_NAME, "late.txt"])

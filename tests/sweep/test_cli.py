@@ -112,3 +112,31 @@ def test_a_run_that_cannot_complete_is_named_exit_1(capsys, tmp_path, monkeypatc
             in err
         )
     assert "seed0" in out and "failed" in out
+
+
+def test_a_room_one_floor_lacks_names_that_floor(capsys, tmp_path, monkeypatch):
+    from ddp.domains.office.floors import FloorSpec, floor_toml
+
+    monkeypatch.chdir(tmp_path)
+    big, small = tmp_path / "big.toml", tmp_path / "small.toml"
+    big.write_text(floor_toml(FloorSpec(2, 2, 2.2, seed=4)))
+    small.write_text(floor_toml(FloorSpec(1, 1, 2.2, seed=4)))
+    args = ["--seeds", "0", "--arena", str(big), "--arena", str(small)]
+    rc, _, err = _sweep(capsys, str(OFFICE), *args, "--deliver", "letter1=roomd")
+    assert rc == 2, err
+    assert err.startswith(
+        f"--deliver:1:1: no room 'roomd' with a door on floor {small} (rooma, roomb)"
+    ), err
+    assert not (tmp_path / "sweeps").exists()
+
+
+def test_an_error_on_one_of_several_floors_names_it():
+    from ddp.errors import InputError
+    from ddp.sweep.cases import _on_floor
+
+    exc = InputError("--fault", "door_closed: no such door 'doorzz'")
+    named = _on_floor(exc, "b.toml", 2)
+    assert str(named) == "--fault:1:1: door_closed: no such door 'doorzz' (on floor b.toml)"
+    assert _on_floor(exc, "b.toml", 1) is exc  # one floor: it is the floor
+    located = InputError("b.toml", "bad key", 4, 1)
+    assert _on_floor(located, "b.toml", 2) is located  # already in that file

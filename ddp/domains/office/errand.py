@@ -17,6 +17,7 @@ claimed outside its destination room is a false claim, and the run fails.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -63,24 +64,54 @@ def deliveries(table: Table) -> list[Delivery]:
             out.append(Delivery.parse(text))
         except ValueError as exc:
             raise table.error("deliver", str(exc)) from None
-    letters = [d.letter for d in out]
     if not out:
         raise table.error("deliver", "an errand needs at least one delivery")
-    if len(set(letters)) != len(letters):
-        raise table.error("deliver", "a letter is delivered once: each letter at most once")
+    seen: set[str] = set()
+    for d in out:
+        if d.letter in seen:
+            raise table.error(
+                "deliver", f"letter '{d.letter}' is delivered twice: each letter at most once"
+            )
+        seen.add(d.letter)
     return out
 
 
-def floor_problem(arena: Any, errand: list[Delivery], table: Table) -> OfficeProblem:
-    """The office problem of a floor plan and an errand."""
+def _floor(arena: Any) -> str:
+    return f"floor {arena.path}" if getattr(arena, "path", None) is not None else "this floor"
+
+
+def floor_problem(
+    arena: Any,
+    errand: list[Delivery],
+    table: Table,
+    domain_names: Mapping[str, str] | None = None,
+) -> OfficeProblem:
+    """The office problem of a floor plan and an errand. A letter is an object of the
+    problem beside the rooms and doors, so its name must be none of theirs, nor one of
+    ``domain_names`` (the planning domain's types, predicates and operators: name ->
+    what it is)."""
     doors = [d for d in arena.doors if any(r.name == d.room for r in arena.rooms)]
     rooms = [d.room for d in doors]
+    taken = {
+        **{
+            n.lower(): f"a name of the planning domain ({what})"
+            for n, what in (domain_names or {}).items()
+        },
+        **{r.name: f"a room of {_floor(arena)}" for r in arena.rooms},
+        **{d.name: f"a door of {_floor(arena)}" for d in arena.doors},
+    }
     for d in errand:
+        if d.letter in taken:
+            raise table.error(
+                "deliver",
+                f"letter name '{d.letter}' is already {taken[d.letter]}; name the letter "
+                "otherwise (e.g. letter1)",
+            )
         for room in (d.origin, d.destination):
             if room is not None and room not in rooms:
                 known = ", ".join(rooms)
                 raise table.error(
-                    "deliver", f"no room '{room}' with a door on this floor ({known})"
+                    "deliver", f"no room '{room}' with a door on {_floor(arena)} ({known})"
                 )
     start = arena.starts[0] if arena.starts else None
     region = arena.region(start.x, start.y) if start is not None else "corridor"
@@ -101,7 +132,7 @@ def apply_errands(scenario: Any, texts: list[str]) -> None:
 def generate_problem(scenario: Any, arena: Any, start: str) -> str:
     """PDDL text for the scenario's ``[errand]`` on ``arena`` (the robot at ``start``)."""
     table = scenario.table("errand")
-    problem = floor_problem(arena, deliveries(table), table)
+    problem = floor_problem(arena, deliveries(table), table, _domain_names(scenario))
     pose = next((s for s in arena.starts if s.name == start), None)
     if pose is not None:
         region = arena.region(pose.x, pose.y)
@@ -113,6 +144,23 @@ def generate_problem(scenario: Any, arena: Any, start: str) -> str:
             region if region in problem.rooms else "corridor",
         )
     return problem.to_pddl()
+
+
+def _domain_names(scenario: Any) -> dict[str, str]:
+    """The names the scenario's planning domain declares (types, predicates, operators),
+    each with what it is; none if ``[deliberation] domain`` is not a file (that is
+    reported where the section is read)."""
+    from ddp.planning import read_domain
+
+    value = scenario.table("deliberation").data.get("domain")
+    if not isinstance(value, str) or not (scenario.folder / value).is_file():
+        return {}
+    domain = read_domain(scenario.folder / value)
+    return {
+        **{t.name: "a type" for t in domain.user_types},
+        **{f.name: "a predicate" for f in domain.fluents},
+        **{a.name: "an operator" for a in domain.actions},
+    }
 
 
 class DeliveryCheck:
