@@ -35,9 +35,11 @@ AT_DOOR = [
     event(0.0, "asserted", "DoorOf(doorb, roomb)"),
     event(27.0, "asserted", "At(doora)"),  # ticks 270 .. 279 (retracted at 28.0)
     event(28.0, "retracted", "At(doora)"),
-    event(29.0, "asserted", "At(doorb)"),  # GoThruDoor still low: t may lie at 290 too
+    event(29.0, "asserted", "At(doorb)"),  # GoThruDoor still low, but t - t4 <= 3 s
 ]
-EXPECTED = [(276, ["rooma"], 246), (290, ["roomb"], 246)]
+# (inroom_at.chr bounds t - t4 by 3 s since 3f20e5b: with t4 <= 246 the recognition point
+# cannot lie at 290 under At(doorb), so only the entry under At(doora) is found)
+EXPECTED = [(276, ["rooma"], 246)]
 
 
 def replay_json(args: list[str], capsys) -> tuple[int, list[dict]]:
@@ -72,7 +74,7 @@ def test_facts_from_any_file_and_their_times(tmp_path, capsys):
     assert replay_json([str(run), "-c", str(INROOM_AT), "--facts", str(other)], capsys) == (1, [])
     other.write_text("".join(json.dumps(e) + "\n" for e in AT_DOOR))
     rc, occs = replay_json([str(run), "-c", str(INROOM_AT), "--facts", str(other)], capsys)
-    assert rc == 0 and [o["fact"]["args"] for o in occs] == [["rooma"], ["roomb"]]
+    assert rc == 0 and [o["fact"]["args"] for o in occs] == [["rooma"]]
 
 
 def test_plain_clingo_on_qa_asp_gives_the_replay_answer(tmp_path, capsys):
@@ -92,7 +94,7 @@ def test_plain_clingo_on_qa_asp_gives_the_replay_answer(tmp_path, capsys):
     assert [(o.tick, o.binding[-1]) for o in occ] == [
         (o["tick"], o["fact"]["args"][0]) for o in replayed
     ]
-    assert [o.tick for o in occ] == [276, 290]
+    assert [o.tick for o in occ] == [276]
 
 
 def test_qa_asp_is_valid_for_odd_names_and_paths(tmp_path, capsys):
