@@ -6,7 +6,6 @@ Subcommands live in their own modules and are imported only when invoked, so tha
 
 from __future__ import annotations
 
-import errno
 import importlib
 import os
 import sys
@@ -116,6 +115,10 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("interrupted", err=True)
         return 130
     except BrokenPipeError:
+        # the reader went away (``ddp qa … | head -1``): nothing failed; stdout goes to
+        # /dev/null so that flushing it at exit raises nothing more
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
         return 0
     except OSError as exc:
         if exc.errno in OUTPUT_ERRNOS:
@@ -129,8 +132,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
+    args = sys.argv[1:] if argv is None else list(argv)
     try:
-        rc = cli.main(args=argv, prog_name="ddp", standalone_mode=False)
+        # the context and the command directly, not click's main: its handling of a closed
+        # pipe (exit 1, "no result") differs between click versions; ours is in main()
+        with cli.make_context("ddp", args) as ctx:
+            rc = cli.invoke(ctx)
     except DDPError as exc:
         click.echo(str(exc) if isinstance(exc, InputError) else f"ddp: {exc}", err=True)
         return exc.exit_code
@@ -139,16 +146,9 @@ def _main(argv: list[str] | None) -> int:
     except click.ClickException as exc:
         exc.show()
         return exc.exit_code
-    except click.exceptions.Abort:
+    except (click.exceptions.Abort, EOFError):
         click.echo("aborted", err=True)
         return 130
-    except SystemExit as exc:
-        # click turns a closed pipe (``ddp qa … | head -1``) into exit 1, "no result";
-        # the reader went away, nothing failed: exit 0 as for BrokenPipeError
-        cause = exc.__context__
-        if isinstance(cause, OSError) and cause.errno == errno.EPIPE:
-            return 0
-        raise
     return rc if isinstance(rc, int) else 0
 
 
