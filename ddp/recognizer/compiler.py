@@ -51,10 +51,18 @@ class CompiledChronicle:
     direct_rules: str  # the same rules, intersections joined directly (small windows)
     families: frozenset[str]  # the interval families its points lie in
     gaps: tuple[int, ...] = ()  # per step k -> k+1 the least p_k+1 - p_k (ticks)
+    # with choices (``or``): its conjunctive variants, each compiled under its own ASP name
+    # ``"NAME|i"`` (rules included in ``rules``); () for a conjunctive chronicle
+    variants: tuple[CompiledChronicle, ...] = ()
 
     @property
     def name(self) -> str:
         return self.chronicle.name
+
+    @property
+    def conjunctive(self) -> tuple[CompiledChronicle, ...]:
+        """The conjunctive chronicles it stands for: its variants, or itself."""
+        return self.variants or (self,)
 
     @property
     def points(self) -> tuple[str, ...]:
@@ -109,10 +117,9 @@ class Program:
         use: the facts ``nohi`` … ``nofall`` the program needs."""
         out: dict[str, set[str]] = {}
         for cc in self.chronicles:
-            for g in cc.chronicle.gestalts:
-                for it in g.items:
-                    if it.negated:
-                        out.setdefault(cc.channels[it.signal].name, set()).add(ABSENCE[it.kind])
+            for it in cc.chronicle.all_items:
+                if it.negated:
+                    out.setdefault(cc.channels[it.signal].name, set()).add(ABSENCE[it.kind])
         return {k: frozenset(v) for k, v in out.items()}
 
     def channel_names(self) -> dict[tuple[str, TickParams], str]:
@@ -208,10 +215,52 @@ KEY_OF = {
 }
 
 
+def variant_name(name: str, i: int) -> str:
+    """The ASP name of variant ``i`` (from 1) of chronicle ``name``: ``"NAME|i"`` (no
+    chronicle name has a ``|``)."""
+    return f"{name}|{i}"
+
+
 def _compile_one(
     c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float
 ) -> CompiledChronicle:
-    name = q(c.name)
+    """A chronicle; with choices, one conjunctive variant each, under its own ASP name,
+    and ``variant(V, C, I)`` facts saying whose variant ``V`` is (``asp/chronicles.lp``)."""
+    if not c.choices:
+        return _compile_conjunctive(c, chans, dt_s, c.name)
+    variants = tuple(
+        _compile_conjunctive(v, chans, dt_s, variant_name(c.name, i))
+        for i, v in enumerate(c.variants(), 1)
+    )
+    head = [
+        f"% === chronicle {c.name}: {len(variants)} conjunctive variants, one per pick of "
+        "an alternative of each choice ("
+        + "; ".join(f"[{ch.start}, {ch.end}] {ch}" for ch in c.choices)
+        + "); ddp merges their recognition pieces (vpiece) into occurrences"
+    ]
+    head += [
+        f"variant({q(variant_name(c.name, i))}, {q(c.name)}, {i})."
+        for i in range(1, len(variants) + 1)
+    ]
+    text = "\n".join(head) + "\n"
+    channels = {s: chans[(s, c.tick_params(s, dt_s))] for s in c.signals}
+    return CompiledChronicle(
+        c,
+        channels,
+        variants[0].bounds,
+        variants[0].variables,
+        text + "".join(v.rules for v in variants),
+        text + "".join(v.direct_rules for v in variants),
+        frozenset(f for v in variants for f in v.families),
+        c.gaps(dt_s),
+        variants,
+    )
+
+
+def _compile_conjunctive(
+    c: Chronicle, chans: dict[tuple[str, TickParams], Channel], dt_s: float, asp_name: str
+) -> CompiledChronicle:
+    name = q(asp_name)
     used = {s: chans[(s, c.tick_params(s, dt_s))] for s in c.signals}
     order = {p: i for i, p in enumerate(c.points)}
     unary, pair = reduce_gestalts(c)
@@ -220,7 +269,7 @@ def _compile_one(
     bounds = tuple((order[b.start], order[b.end], b.ticks(dt_s)) for b in c.bounds)
 
     lines = [
-        f"% --- chronicle {c.name}: points "
+        f"% --- chronicle {asp_name}: points "
         + " < ".join(f"{p}={i}" for i, p in enumerate(c.points))
     ]
     for g in c.gestalts:

@@ -110,6 +110,9 @@ class Explanation:
     placements: int = 0  # how many placements of the prefix before ``failing`` exist
     before: tuple[Construct, ...] = ()  # the constructs that hold together, ``failing`` not
     evidence: tuple[Evidence, ...] = ()
+    # a chronicle with alternatives: one explanation per conjunctive variant (the fields
+    # above are those of the first variant that occurred, else of the first variant)
+    variants: tuple[Explanation, ...] = ()
 
     @property
     def occurred(self) -> bool:
@@ -121,6 +124,19 @@ class Explanation:
     def format(self) -> str:
         """The explanation as text (what ``ddp explain`` prints)."""
         c = self.chronicle
+        if self.variants:
+            lines = [
+                f"{c.name} has alternatives: {len(self.variants)} conjunctive variants (one "
+                "per pick of an alternative of each choice), explained in turn"
+            ]
+            for i, v in enumerate(self.variants, 1):
+                picks = "; ".join(
+                    f"[{g.start}, {g.end}] {g.items[0]}"
+                    for g in v.chronicle.gestalts[len(c.gestalts) :]
+                )
+                lines.append(f"--- variant {i}: {picks}")
+                lines.append(v.format())
+            return "\n".join(lines)
         where = ""
         if self.near_tick is not None and self.window is not None:
             lo, hi = self.window
@@ -169,9 +185,17 @@ def explain(
     """
     log = as_log(log)
     c = chronicles[name]
+    facts = list(facts)
+    if c.choices:  # each conjunctive variant in turn
+        check_signals(ChronicleSet((c,)), log.signals, log.path)
+        each = tuple(
+            explain(log, ChronicleSet((v,)), name, facts, near_tick, window_ticks)
+            for v in c.variants()
+        )
+        main = next((e for e in each if e.occurred), each[0])
+        return replace(main, chronicle=c, variants=each)
     one = ChronicleSet((c,))
     check_signals(one, log.signals, log.path)
-    facts = list(facts)
     time0 = float(log.frame.get_column("time")[0]) if log.n_ticks else 0.0
     ctx = _Context.of(log, c, facts)
     base = Explanation(c, log.dt_s, time0, near_tick, None, 0, None)

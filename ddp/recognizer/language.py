@@ -26,6 +26,9 @@ _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 # a duration in ticks, plus the tick it is counted from, stays inside clingo's 32-bit
 # integers (2^31 - 1); a longer one would silently change what is recognized.
 MAX_DURATION_S = 1e6
+# The most conjunctive variants a chronicle with alternatives (``or``) may have: the product
+# of the numbers of alternatives of its choices (each variant is compiled and solved).
+MAX_VARIANTS = 16
 
 
 @dataclass(frozen=True)
@@ -76,6 +79,24 @@ class Gestalt:
     start: str
     end: str
     items: tuple[Item, ...]
+
+
+@dataclass(frozen=True)
+class Choice:
+    """Alternatives over ``[start, end]`` (extension): at least one of ``options`` holds.
+
+    >>> str(Choice("a", "b", (Item("hi", "X"), Item("rise", "Y", negated=True))))
+    'hi(X) or no rise(Y)'
+    """
+
+    start: str
+    end: str
+    options: tuple[Item, ...]
+    line: int = field(default=0, compare=False)
+    column: int = field(default=0, compare=False)
+
+    def __str__(self) -> str:
+        return " or ".join(str(it) for it in self.options)
 
 
 @dataclass(frozen=True)
@@ -130,18 +151,48 @@ class Chronicle:
     trigger: Item | None = None
     holds: tuple[Holds, ...] = ()
     lower_bounds: tuple[Bound, ...] = ()  # ``within D <= Pk+1 - Pk``: consecutive points
+    choices: tuple[Choice, ...] = ()  # ``[Pi, Pj] Q or Q …``: alternatives (extension)
     params: dict[str, SignalParams] = field(default_factory=dict, compare=False)
     path: Path | None = field(default=None, compare=False)
     line: int = field(default=1, compare=False)
 
     @property
     def signals(self) -> list[str]:
-        """Signals the gestalts use, in order of first use."""
+        """Signals the gestalts and choices use, in order of first use."""
         seen: dict[str, None] = {}
-        for g in self.gestalts:
-            for it in g.items:
-                seen.setdefault(it.signal, None)
+        for it in self.all_items:
+            seen.setdefault(it.signal, None)
         return list(seen)
+
+    @property
+    def all_items(self) -> list[Item]:
+        """Every item of its gestalts, then every alternative of its choices."""
+        return [it for g in self.gestalts for it in g.items] + [
+            it for ch in self.choices for it in ch.options
+        ]
+
+    def variants(self) -> tuple[Chronicle, ...]:
+        """The conjunctive chronicles it stands for: one per way of picking an alternative
+        of each choice (the first alternatives first), the pick a gestalt of its own;
+        ``(self,)`` without choices. An assignment satisfies the chronicle iff it
+        satisfies one of them.
+
+        >>> text = "chronicle A\\n points a < t\\n [a, t] hi(X) or lo(Y), rise(Z)\\nend\\n"
+        >>> c = parse_text(text)[0]
+        >>> [", ".join(str(g.items[0]) for g in v.gestalts) for v in c.variants()]
+        ['rise(Z), hi(X)', 'rise(Z), lo(Y)']
+        """
+        if not self.choices:
+            return (self,)
+        import itertools
+
+        out = []
+        for pick in itertools.product(*(ch.options for ch in self.choices)):
+            extra = tuple(
+                Gestalt(ch.start, ch.end, (it,)) for ch, it in zip(self.choices, pick, strict=True)
+            )
+            out.append(replace(self, gestalts=self.gestalts + extra, choices=()))
+        return tuple(out)
 
     @property
     def recognition_point(self) -> str:
@@ -436,6 +487,8 @@ class _Builder:
         name = str(name_tok)
         points: tuple[str, ...] | None = None
         gestalts, bounds, holds, lower_bounds = [], [], [], []
+        choices: list[Choice] = []
+        n_variants = 1
         fact, fact_args, fact_point, trigger = name, (), None, None
         fact_node = None
         for stmt in body:
@@ -474,9 +527,24 @@ class _Builder:
             if kind == "gestalt":
                 a_tok, b_tok, *items = stmt.children
                 a, b = ordered(a_tok, b_tok, "interval")
-                its = tuple(self.item(i) for i in items)
+                its = tuple(self.item(i) for i in items if i.data != "choice")
                 items_seen.update(its)
-                gestalts.append(Gestalt(a, b, its))
+                if its:
+                    gestalts.append(Gestalt(a, b, its))
+                for node in items:
+                    if node.data != "choice":
+                        continue
+                    options = tuple(dict.fromkeys(self.item(i) for i in node.children))
+                    items_seen.update(options)
+                    n_variants *= len(options)
+                    if n_variants > MAX_VARIANTS:
+                        raise self.err(
+                            f"too many alternatives: chronicle '{name}' would stand for "
+                            f"{n_variants} conjunctive variants (the product of the numbers "
+                            f"of alternatives of its choices), at most {MAX_VARIANTS}",
+                            node,
+                        )
+                    choices.append(Choice(a, b, options, *self.where(node)))
             elif kind == "within":
                 sides = {c.data: c.children[0] for c in stmt.children if hasattr(c, "data")}
                 b_tok, a_tok = [c for c in stmt.children if not hasattr(c, "data")]
@@ -525,7 +593,7 @@ class _Builder:
                 holds.append(Holds(pred, args, at, *self.where(stmt)))
         if len(points) < 2:
             raise self.err(f"chronicle '{name}' needs at least two points", name_tok)
-        if not gestalts:
+        if not gestalts and not choices:
             raise self.err(
                 f"chronicle '{name}' has no gestalt (expected '[P, Q] hi(S), …')", name_tok
             )
@@ -551,6 +619,7 @@ class _Builder:
             trigger=trigger,
             holds=tuple(holds),
             lower_bounds=tuple(lower_bounds),
+            choices=tuple(choices),
             path=Path(self.path) if self.path is not None else None,
             line=name_tok.line,
         )

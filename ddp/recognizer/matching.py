@@ -14,7 +14,14 @@ from ddp.recognizer.compiler import Channel, Program, compile_chronicles, q
 from ddp.recognizer.language import ChronicleSet
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, Qualitative, qualitative
-from ddp.recognizer.symbols import OccurrenceAtom, SymbolError, WitnessAtom, shown_atom
+from ddp.recognizer.symbols import (
+    OccurrenceAtom,
+    SymbolError,
+    VFormAtom,
+    VPieceAtom,
+    WitnessAtom,
+    shown_atom,
+)
 
 if TYPE_CHECKING:
     import polars as pl
@@ -35,7 +42,7 @@ def check_signals(chronicles: ChronicleSet, columns: list[str], path=None) -> No
     for c in chronicles:
         for s in c.signals:
             if s not in columns:
-                item = next(it for g in c.gestalts for it in g.items if it.signal == s)
+                item = next(it for it in c.all_items if it.signal == s)
                 raise InputError(
                     c.path,
                     f"chronicle '{c.name}' uses signal '{s}', which the log "
@@ -184,11 +191,19 @@ def solve(program: Program, facts_text: str, unrolled: bool = True) -> list[Matc
     ctl.ground([("base", [])])
     occurrences: list[OccurrenceAtom] = []
     witnesses: list[WitnessAtom] = []
+    pieces: list[VPieceAtom] = []
+    forms: list[VFormAtom] = []
+    lists: dict[type, list] = {
+        OccurrenceAtom: occurrences,
+        WitnessAtom: witnesses,
+        VPieceAtom: pieces,
+        VFormAtom: forms,
+    }
 
     def on_model(model: clingo.Model) -> None:
         for sym in model.symbols(shown=True):
             atom = shown_atom(sym)
-            (occurrences if isinstance(atom, OccurrenceAtom) else witnesses).append(atom)
+            lists[type(atom)].append(atom)
 
     ctl.solve(on_model=on_model)
     found = {o.key: Match(o.chronicle, o.binding, o.tick, {}) for o in occurrences}
@@ -197,7 +212,55 @@ def solve(program: Program, facts_text: str, unrolled: bool = True) -> list[Matc
         if m is None:
             raise SymbolError(f"{w} is the witness of no occurrence in the model")
         m.points[w.point] = w.point_tick
-    return sorted(found.values(), key=lambda m: (m.tick, m.chronicle, m.binding))
+    out = [*found.values(), *merge_variants(program, pieces, forms)]
+    return sorted(out, key=lambda m: (m.tick, m.chronicle, m.binding))
+
+
+def merge_variants(
+    program: Program, pieces: Iterable[VPieceAtom], forms: Iterable[VFormAtom]
+) -> list[Match]:
+    """The occurrences of chronicles with alternatives from their variants' pieces.
+
+    ``R`` of the chronicle is the union of its variants' ``R``; an occurrence is a maximal
+    run of it, dated by its first tick ``A``. Every variant with ``A`` in its ``R`` has a
+    piece starting at ``A`` (else ``A - 1`` would be in ``R``). The fact tick is the largest
+    fact-point tick over those variants' latest assignments at ``A``; the witness is the
+    latest assignment of the first variant reaching it.
+    """
+    spans: dict[tuple[str, tuple[str, ...]], list[tuple[int, int, int]]] = {}
+    for p in pieces:
+        spans.setdefault((p.chronicle, p.binding), []).append((p.start, p.end, p.variant))
+    form_of: dict[tuple, dict[int, VFormAtom]] = {}
+    for f in forms:
+        form_of.setdefault((f.chronicle, f.variant, f.binding, f.start), {})[f.point] = f
+    out = []
+    for (name, binding), found in spans.items():
+        c = program.by_name(name).chronicle
+        last, dated = len(c.points) - 1, c.points.index(c.dated_at)
+        found.sort()
+        reach = None  # the last tick of the run so far
+        starts: dict[int, list[int]] = {}
+        for a, z, i in found:
+            if reach is None or a > reach + 1:
+                starts[a] = []
+            if a in starts:
+                starts[a].append(i)
+            reach = z if reach is None else max(reach, z)
+        for a, variants in starts.items():
+            best: dict[int, int] | None = None
+            for i in sorted(variants):
+                fs = form_of.get((name, i, binding, a), {})
+                points = {k: fs[k].at(a) for k in fs}
+                points[last] = a
+                if len(points) != last + 1:
+                    raise SymbolError(
+                        f"variant {i} of {name} at {a}: forms of points {sorted(points)}"
+                    )
+                if best is None or points[dated] > best[dated]:
+                    best = points
+            assert best is not None
+            out.append(Match(name, binding, a, best))
+    return out
 
 
 _PARSED: dict[tuple[int, bool], tuple[Program, list]] = {}

@@ -56,19 +56,28 @@ class _Edge:
 
 
 @dataclass(frozen=True)
+class _Shape:
+    """What the relaxation of one conjunctive chronicle (or variant) checks."""
+
+    conditions: tuple[tuple[tuple[int, str], ...], ...]  # per point: (channel, kind) it needs
+    shared: tuple[tuple[tuple[int, str], ...], ...]  # per pair (k, k+1): (channel, key) shared
+    separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
+
+
+@dataclass(frozen=True)
 class _Part:
-    """One chronicle's own program and what decides whether an event concerns it."""
+    """One chronicle's own program and what decides whether an event concerns it. A
+    chronicle with alternatives has one shape per conjunctive variant: an occurrence may
+    start where one of them can recognize."""
 
     name: str
     program: Program
     channels: frozenset[int]  # indices of the recognizer's channels it uses
     channel_names: dict[int, str]  # channel index -> name in its program
     last_channels: frozenset[int]  # channels of the recognition point's conditions
-    conditions: tuple[tuple[tuple[int, str], ...], ...]  # per point: (channel, kind) it needs
+    shapes: tuple[_Shape, ...]
     back: tuple[float, ...]  # per point i: the largest p_n - p_i the bounds allow (or inf)
-    shared: tuple[tuple[tuple[int, str], ...], ...]  # per pair (k, k+1): (channel, key) shared
     gaps: tuple[int, ...]  # per pair (k, k+1): the least p_k+1 - p_k
-    separator: tuple[int, str] | None  # (channel, "rise"/"fall") of an edge over the last pair
     delay: int
     uses_facts: bool
 
@@ -78,26 +87,33 @@ class _Part:
         program = compile_chronicles(ChronicleSet((c,)), dt_s)
         names = {index[(ch.signal, ch.params)]: ch.name for ch in program.channels}
         by_signal = {ch.signal: index[(ch.signal, ch.params)] for ch in program.channels}
-        unary, pair = reduce_gestalts(c)
-        last = frozenset(by_signal[s] for s, _ in unary[-1])
-        conditions = tuple(tuple((by_signal[s], kind) for s, kind in u) for u in unary)
-        separator = None
-        for g in c.gestalts:
-            if g.start == c.points[-2] and g.end == c.points[-1]:
-                for it in g.items:
-                    if it.kind in ("rise", "fall") and not it.negated and separator is None:
-                        separator = (by_signal[it.signal], it.kind)
+        last: set[int] = set()
+        shapes = []
+        for v in c.variants():
+            unary, pair = reduce_gestalts(v)
+            last.update(by_signal[s] for s, _ in unary[-1])
+            separator = None
+            for g in v.gestalts:
+                if g.start == v.points[-2] and g.end == v.points[-1]:
+                    for it in g.items:
+                        if it.kind in ("rise", "fall") and not it.negated and separator is None:
+                            separator = (by_signal[it.signal], it.kind)
+            shapes.append(
+                _Shape(
+                    tuple(tuple((by_signal[s], kind) for s, kind in u) for u in unary),
+                    tuple(tuple((by_signal[s], key) for s, key in p) for p in pair),
+                    separator,
+                )
+            )
         return cls(
             c.name,
             program,
             frozenset(names),
             names,
-            last,
-            conditions,
+            frozenset(last),
+            tuple(shapes),
             tuple(float(b) for b in _back_bounds(cc)),
-            tuple(tuple((by_signal[s], key) for s, key in p) for p in pair),
             cc.gaps or (1,) * (len(c.points) - 1),
-            separator,
             cc.max_min_duration,
             bool(c.holds),
         )
@@ -194,9 +210,15 @@ class OnlineRecognizer:
         self._lookahead = bound_sum + 2 * n_points + max(self._delay.values(), default=1) + 4
         # What to forget (retention.py): exact by default; ``horizon_s`` is an opt-in cap
         # that also forgets whatever ended longer ago (may miss occurrences).
+        # (a chronicle with alternatives: one structure per variant, each with the
+        # chronicle's delay, since its occurrences are decided no earlier)
         self._structures = [
-            Structure.of(cc, {s: index[(s, ch.params)] for s, ch in cc.channels.items()})
+            replace(
+                Structure.of(v, {s: index[(s, ch.params)] for s, ch in v.channels.items()}),
+                delay=cc.max_min_duration,
+            )
             for cc in self.program.chronicles
+            for v in cc.conjunctive
         ]
         self._cap = None if horizon_s is None else round(horizon_s / dt_s)
         self._next_forget = 0
@@ -478,43 +500,52 @@ class OnlineRecognizer:
 
         The separator is an edge item of a gestalt over the last two points: the previous
         point lies before the edge's second run, so every point but the last lies before
-        the start of that run. ``inf`` when the chronicle has no separator.
+        the start of that run. ``inf`` when the chronicle has no separator. With
+        alternatives: the latest over the variants (``inf`` if one has no separator).
         """
-        if part.separator is None:
-            return np.iinfo(np.int64).max
-        c, kind = part.separator
-        since = t - part.delay + 1
-        latest = None
-        for e in reversed(self._edges[c]):
-            if e.kind != kind:
-                continue
-            if e.target.end is not None and e.target.end < since:
-                break
-            latest = e.t2 if latest is None else max(latest, e.t2)
-        return latest
+        out = None
+        for shape in part.shapes:
+            if shape.separator is None:
+                return np.iinfo(np.int64).max
+            c, kind = shape.separator
+            since = t - part.delay + 1
+            latest = None
+            for e in reversed(self._edges[c]):
+                if e.kind != kind:
+                    continue
+                if e.target.end is not None and e.target.end < since:
+                    break
+                latest = e.t2 if latest is None else max(latest, e.t2)
+            if latest is not None:
+                out = latest if out is None else max(out, latest)
+        return out
 
     def _possible(self, part: _Part, t: int, since: int) -> bool:
         """Can the recognition point lie at ``since`` or later, as far as each point's own
         conditions, the runs and edges consecutive points share, the strict order and each
-        point's bound to the recognition point say?
+        point's bound to the recognition point say? (For one of its variants, if it has
+        alternatives.)
 
         A relaxation of the chronicle (bounds between other points are left out), so when
         it fails no assignment exists and clingo need not be asked. Sweeps back from the
         recognition point: the ticks point ``k`` may take are those of its conditions
         before some tick point ``k + 1`` may take in the same shared runs and edges.
         """
+        return any(self._possible_shape(part, shape, t, since) for shape in part.shapes)
+
+    def _possible_shape(self, part: _Part, shape: _Shape, t: int, since: int) -> bool:
         end = t + self._lookahead
         later = None
-        for k in range(len(part.conditions) - 1, -1, -1):
+        for k in range(len(shape.conditions) - 1, -1, -1):
             lo = since if later is None else max(since - part.back[k], 0)
             spans = [(lo, end)]
-            for c, kind in part.conditions[k]:
+            for c, kind in shape.conditions[k]:
                 spans = _meet(spans, self._intervals(c, kind, lo, end))
                 if not spans:
                     return False
             if later is not None:
                 cells = [(lo, end)]
-                for c, key in part.shared[k]:
+                for c, key in shape.shared[k]:
                     cells = _meet(cells, self._intervals(c, key, lo, end))
                 spans = _before(spans, later, cells, part.gaps[k])
                 if not spans:

@@ -54,8 +54,8 @@ def plot_activations(
             for s, p in c.params.items():
                 params.setdefault(s, p)
             pts: dict[str, set[str]] = {p: set() for p in c.points}
-            for g in c.gestalts:
-                for it in g.items:
+            for g in (*c.gestalts, *c.choices):
+                for it in g.items if hasattr(g, "items") else g.options:
                     pts[g.start].add(it.signal)
                     pts[g.end].add(it.signal)
             uses[c.name] = pts

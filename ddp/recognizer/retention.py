@@ -84,7 +84,9 @@ class Structure:
 
     @classmethod
     def of(cls, cc: CompiledChronicle, channel_of: Mapping[str, int]) -> Structure:
-        """The structure of a compiled chronicle; ``channel_of`` maps a signal to a channel."""
+        """The structure of a compiled conjunctive chronicle (one variant of a chronicle with
+        choices, :attr:`CompiledChronicle.conjunctive`); ``channel_of`` maps a signal to a
+        channel."""
         c = cc.chronicle
         order = {p: k for k, p in enumerate(c.points)}
         links = tuple(
@@ -112,7 +114,7 @@ def unanchored_points(c: Chronicle) -> list[str]:
     grows with the log).
     """
     order = {p: k for k, p in enumerate(c.points)}
-    links = [(order[g.start], order[g.end]) for g in c.gestalts]
+    links = [(order[g.start], order[g.end]) for g in (*c.gestalts, *c.choices)]
     links += [(order[b.start], order[b.end]) for b in c.bounds]
     # moves[i]: linked to a point j that moves, i.e. one with some k in (i, j] that does
     # (links go forward, so one backward sweep settles it)

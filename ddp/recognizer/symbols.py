@@ -1,7 +1,8 @@
 """The atoms the chronicle program shows, decoded by name: one frozen dataclass each.
 
 ``asp/chronicles.lp`` shows ``occurrence(Chronicle, Binding, Tick)`` and
-``witness(Chronicle, Binding, Tick, Point, PointTick)``; ``Binding`` is ``u`` for a
+``witness(Chronicle, Binding, Tick, Point, PointTick)``, and for the variants of a chronicle
+with alternatives ``vpiece``/``vform``; ``Binding`` is ``u`` for a
 chronicle without variables, ``b(V1, ..., Vn)`` (strings) otherwise. :func:`shown_atom`
 turns a symbol of the model into the dataclass of its predicate, checking the name, the
 arity and the type of every argument: anything else is a :class:`SymbolError` (the program
@@ -157,12 +158,74 @@ class WitnessAtom(_Shown):
         return (self.chronicle, self.binding, self.tick)
 
 
-SHOWN: dict[tuple[str, int], type[OccurrenceAtom] | type[WitnessAtom]] = {
-    (cls.name, cls.arity): cls for cls in (OccurrenceAtom, WitnessAtom)
+@dataclass(frozen=True)
+class VPieceAtom(_Shown):
+    """``vpiece(Chronicle, Variant, Binding, Start, End)``: recognition ticks ``Start..End``
+    of conjunctive variant ``Variant`` (from 1) of a chronicle with alternatives."""
+
+    chronicle: str
+    variant: int
+    binding: tuple[str, ...]
+    start: int
+    end: int
+
+    name: ClassVar[str] = "vpiece"
+    arity: ClassVar[int] = 5
+
+    @classmethod
+    def _decode(cls, arguments: list[Symbol], symbol: Symbol) -> VPieceAtom:
+        c, i, b, a, z = arguments
+        return cls(
+            _string(c, "chronicle", symbol),
+            _number(i, "variant", symbol),
+            _binding(b, symbol),
+            _number(a, "start", symbol),
+            _number(z, "end", symbol),
+        )
+
+
+@dataclass(frozen=True)
+class VFormAtom(_Shown):
+    """``vform(Chronicle, Variant, Binding, Start, Point, D, V)``: on the piece starting at
+    ``Start``, the latest tick of point ``Point`` with the recognition point at ``z`` is
+    ``min(z - D, V)`` (``docs/asp-encoding.md``)."""
+
+    chronicle: str
+    variant: int
+    binding: tuple[str, ...]
+    start: int
+    point: int
+    d: int
+    v: int
+
+    name: ClassVar[str] = "vform"
+    arity: ClassVar[int] = 7
+
+    @classmethod
+    def _decode(cls, arguments: list[Symbol], symbol: Symbol) -> VFormAtom:
+        c, i, b, a, p, d, v = arguments
+        return cls(
+            _string(c, "chronicle", symbol),
+            _number(i, "variant", symbol),
+            _binding(b, symbol),
+            _number(a, "start", symbol),
+            _number(p, "point", symbol),
+            _number(d, "D", symbol),
+            _number(v, "V", symbol),
+        )
+
+    def at(self, z: int) -> int:
+        """The point's tick with the recognition point at ``z``."""
+        return min(z - self.d, self.v)
+
+
+Atom = OccurrenceAtom | WitnessAtom | VPieceAtom | VFormAtom
+SHOWN: dict[tuple[str, int], type[Atom]] = {
+    (cls.name, cls.arity): cls for cls in (OccurrenceAtom, WitnessAtom, VPieceAtom, VFormAtom)
 }
 
 
-def shown_atom(symbol: Symbol) -> OccurrenceAtom | WitnessAtom:
+def shown_atom(symbol: Symbol) -> Atom:
     """The dataclass of a shown symbol; :class:`SymbolError` for any other symbol."""
     name, arguments = _function(symbol)
     cls = SHOWN.get((name, len(arguments)))

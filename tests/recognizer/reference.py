@@ -3,7 +3,7 @@
 Everything here follows ``recognition.md`` literally and is meant to be slow but obviously
 right: levels with one pass of minimum-duration filtering, ``Hi``/``Lo`` as "same valid
 run", edges with the all-pairs "generally increasing/decreasing" test, gestalts as
-conjunctions, and chronicles as existentially quantified, strictly increasing point
+conjunctions (a choice: at least one of its alternatives), and chronicles as existentially quantified, strictly increasing point
 assignments.  Two solvers are offered: :func:`enumerate_assignments` (exhaustive over
 ``itertools.combinations``, tiny inputs only) and :func:`solve` (a memoised search over the
 points in order, exact as well, fast enough for the Fig. 3 fixture).  Tests cross-check the
@@ -57,11 +57,13 @@ class Chron:
     holds: tuple[tuple[str, tuple[str, ...], int | None], ...] = ()
     fact_args: tuple[str, ...] = ()
     lower: tuple[tuple[int, int, int], ...] = ()  # (i, j, D): t_j - t_i >= D ticks
+    # alternatives (extension): (i, j, ((kind, signal), ...)): at least one item holds
+    choices: tuple[tuple[int, int, tuple[tuple[str, str], ...]], ...] = ()
 
     @property
     def signals(self) -> list[str]:
         seen: dict[str, None] = {}
-        for _, _, items in self.gestalts:
+        for _, _, items in (*self.gestalts, *self.choices):
             for _, s in items:
                 seen.setdefault(s, None)
         return list(seen)
@@ -235,6 +237,10 @@ def witness_problems(
         for kind, s in items:
             if not (a < c and item_holds(data[s], params[s], kind, a, c)):
                 errs.append(f"[{chron.points[i]}={a}, {chron.points[j]}={c}] {kind}({s}) fails")
+    for i, j, items in chron.choices:
+        a, c = assignment[i], assignment[j]
+        if not (a < c and any(item_holds(data[s], params[s], kind, a, c) for kind, s in items)):
+            errs.append(f"[{chron.points[i]}={a}, {chron.points[j]}={c}] no alternative holds")
     for i, j, d in chron.bounds:
         if not assignment[j] - assignment[i] <= d:
             errs.append(f"{chron.points[j]} - {chron.points[i]} <= {d} fails")
@@ -343,6 +349,14 @@ def build_tables(
                 cache[kind, s] = item_matrix(data[s], params[s], kind)
             m = m & cache[kind, s]
         tables.pair[i, j] = m
+    for i, j, items in chron.choices:  # the union of the alternatives' matrices
+        m = tables.pair.get((i, j), np.triu(np.ones((n, n), dtype=bool), k=1))
+        either = np.zeros((n, n), dtype=bool)
+        for kind, s in items:
+            if (kind, s) not in cache:
+                cache[kind, s] = item_matrix(data[s], params[s], kind)
+            either = either | cache[kind, s]
+        tables.pair[i, j] = m & either
     for i, j, d in chron.bounds:
         m = tables.pair.get((i, j), np.triu(np.ones((n, n), dtype=bool), k=1))
         tables.pair[i, j] = m & ((idx[None, :] - idx[:, None]) <= d)
@@ -567,6 +581,9 @@ def render(
         lines.append("  points " + " < ".join(c.points))
         for i, j, items in c.gestalts:
             body = ", ".join(f"{k.replace('_', ' ')}({s})" for k, s in items)
+            lines.append(f"  [{c.points[i]}, {c.points[j]}] {body}")
+        for i, j, items in c.choices:
+            body = " or ".join(f"{k.replace('_', ' ')}({s})" for k, s in items)
             lines.append(f"  [{c.points[i]}, {c.points[j]}] {body}")
         for i, j, d in c.bounds:
             lines.append(f"  within {c.points[j]} - {c.points[i]} <= {ms(d, dt_s)}")

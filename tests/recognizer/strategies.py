@@ -3,7 +3,7 @@
 Histories are built from segments (plateaus, ramps, noisy stretches, one-tick spikes) on a
 0.01 grid so that values hit the thresholds exactly now and then.  Chronicles have 2-4
 points, gestalts mostly between neighbouring points plus a few longer-range ones, optional
-``within`` bounds and an optional fact point; signal parameters are drawn per signal.
+``within`` bounds, alternatives (``or``) now and then, and an optional fact point; signal parameters are drawn per signal.
 """
 
 from __future__ import annotations
@@ -75,8 +75,11 @@ def params(draw: st.DrawFn, max_min: int = 3) -> Params:
 
 
 @st.composite
-def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> Chron:
-    """A random chronicle over ``signals``; at least one gestalt."""
+def chronicle(
+    draw: st.DrawFn, signals: list[str], name: str, max_span: int, choices: bool | None = None
+) -> Chron:
+    """A random chronicle over ``signals``; at least one gestalt. ``choices``: alternatives
+    always (True), never (False), or a quarter of the time (None)."""
     n_points = draw(st.integers(2, 4))
     points = tuple(f"{name.lower()}_p{k}" for k in range(n_points - 1)) + ("t",)
     # absences (no hi(S), ...) a fifth of the time
@@ -107,8 +110,24 @@ def chronicle(draw: st.DrawFn, signals: list[str], name: str, max_span: int) -> 
     if draw(st.integers(0, 3)) == 0:  # a lower bound between consecutive points
         i, j = draw(st.sampled_from(pairs))
         lower.append((i, j, draw(st.integers(1, max(2, max_span // 3)))))
+    alternatives = []  # [a, b] Q or Q ...: always, never, or a quarter of the time
+    if choices or (choices is None and draw(st.integers(0, 3)) == 0):
+        for _ in range(draw(st.integers(1, 2))):
+            i, j = draw(st.sampled_from(pairs + extra))
+            size = draw(st.sampled_from((2, 2, 3)))
+            options = draw(st.lists(item, min_size=size, max_size=size, unique=True))
+            alternatives.append((i, j, tuple(options)))
     fact_point = draw(st.one_of(st.none(), st.integers(0, n_points - 1)))
-    return Chron(name, points, tuple(gestalts), tuple(bounds), fact_point, None, lower=tuple(lower))
+    return Chron(
+        name,
+        points,
+        tuple(gestalts),
+        tuple(bounds),
+        fact_point,
+        None,
+        lower=tuple(lower),
+        choices=tuple(alternatives),
+    )
 
 
 @st.composite
@@ -119,6 +138,7 @@ def cases(
     max_chronicles: int = 2,
     max_min: int = 3,
     mixed_pace: bool = False,
+    choices: bool | None = None,
 ) -> Case:
     """A random case; with ``mixed_pace`` each signal is either slow (segments up to half the
     log) or fast (segments of 1-3 ticks), so old evidence gets followed by many runs."""
@@ -132,14 +152,14 @@ def cases(
     data = {s: draw(history(n_ticks, pace)) for s, pace in zip(signals, paces, strict=True)}
     prm = {s: draw(params(max_min)) for s in signals}
     n_chrons = draw(st.integers(1, max_chronicles))
-    chrons = tuple(draw(chronicle(signals, f"C{k}", n_ticks)) for k in range(n_chrons))
+    chrons = tuple(draw(chronicle(signals, f"C{k}", n_ticks, choices)) for k in range(n_chrons))
     return Case(data, prm, chrons)
 
 
 @st.composite
 def trigger_for(draw: st.DrawFn, chron: Chron) -> tuple[str, str] | None:
     """A trigger line's qualitative activation, one of the chronicle's own items."""
-    items = [it for _, _, its in chron.gestalts for it in its if it[0] in KINDS]
+    items = [it for _, _, its in (*chron.gestalts, *chron.choices) for it in its if it[0] in KINDS]
     if not items:  # only absences: a trigger names one of the chronicle's activations
         return None
     return draw(st.sampled_from(items))

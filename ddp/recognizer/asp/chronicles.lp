@@ -16,7 +16,7 @@
 % constant when D = neg. The step rules from point K to point K + 1 are the program part
 % step(k, j) of step.lp.
 
-#defined within/4. #defined gap/3. #defined form/7. #defined rpiece/4. #defined rform/6.
+#defined within/4. #defined gap/3. #defined variant/3. #defined form/7. #defined rpiece/4. #defined rform/6.
 
 #const inf = 1000000000.
 #const neg = -1000000000.
@@ -30,10 +30,20 @@ piece(C, B, 0, S, E, Y) :- adm(C, B, 0, S, E, _, Y).
 % --- occurrences: maximal runs of recognition ticks, dated by their first tick ----------
 % (rpiece / rform: the pieces and forms of each chronicle's recognition point.)
 ends_at(C, B, Z+1) :- rpiece(C, B, _, Z).
-occurrence(C, B, A) :- rpiece(C, B, A, _), not ends_at(C, B, A).
+occurrence(C, B, A) :- rpiece(C, B, A, _), not ends_at(C, B, A), not variant(C, _, _).
 % The witness is the latest assignment with p_N = A; the fact's tick is its fact point.
 witness(C, B, A, N, A) :- occurrence(C, B, A), last(C, N).
 witness(C, B, A, P, (A-D+V-|A-D-V|)/2) :- occurrence(C, B, A), rform(C, B, A, P, D, V).
 
+% --- alternatives (``or``): variant(V, C, I) says V is the I-th conjunctive variant of C.
+% Each variant is swept on its own (a disjunction would break the closure under max); the
+% union of their recognition ticks is not an interval join clingo does cheaply, so their
+% pieces are shown and ddp merges them (matching.py): vpiece(C, I, B, A, Z) a piece
+% [A, Z] of recognition ticks of variant I, vform(C, I, B, A, P, D, V) its forms.
+vpiece(C, I, B, A, Z) :- rpiece(V, B, A, Z), variant(V, C, I).
+vform(C, I, B, A, P, D, W) :- rform(V, B, A, P, D, W), variant(V, C, I).
+
 #show occurrence/3.
 #show witness/5.
+#show vpiece/5.
+#show vform/7.
