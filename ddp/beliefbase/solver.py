@@ -105,6 +105,7 @@ class RuleSolver:
         self._control: clingo.Control | None = None
         self._candidate: clingo.Symbol | None = None  # candidate(F) left true after a solve
         self.groundings = 0
+        self._probed = -1  # vocabulary size at the last probe (-1: never probed)
         self._ground()
         self.arities = rules_arities(self.rule_paths)  # parses: only once the rules ground
 
@@ -134,7 +135,13 @@ class RuleSolver:
             for path in self.rule_paths:
                 control.load(str(path))
             control.add("vocabulary", [], facts)
-            self._probe(facts)
+            # probe the first grounding, and again once the vocabulary has doubled since the
+            # last probe (a rules file whose grounding grows with the atoms is caught while
+            # it is still small; each probe forks, which costs tens of ms in a big process)
+            size = len(self._vocabulary)
+            if self._probed < 0 or size > 2 * max(self._probed, 16):
+                self._probe(facts)
+                self._probed = size
             control.ground([("base", []), ("vocabulary", [])])
         except RuntimeError as exc:
             raise self._rules_error(messages, exc) from None
