@@ -176,11 +176,14 @@ def _details(detail: Mapping[str, Any]) -> str:
 
 
 def gestalt_texts(chronicle: Any) -> list[str]:
-    """A recognizer chronicle's gestalts as text, ``[t4, t] fall(GoThruDoor)``."""
+    """A recognizer chronicle's gestalts as text, ``[t4, t] fall(GoThruDoor)``, with its
+    absences (``no rise(X)``) and alternatives (``[a, b] hi(X) or rise(Y)``)."""
     texts = []
     for gestalt in chronicle.gestalts:
-        items = ", ".join(f"{item.kind}({item.signal})" for item in gestalt.items)
+        items = ", ".join(str(item) for item in gestalt.items)
         texts.append(f"[{gestalt.start}, {gestalt.end}] {items}")
+    for choice in getattr(chronicle, "choices", ()):
+        texts.append(f"[{choice.start}, {choice.end}] {choice}")
     return texts
 
 
