@@ -353,7 +353,10 @@ def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
         if not p.exists():
             raise InputError(p, "no such file")
         text = read_text(p)  # a byte-order mark is skipped, non-UTF-8 bytes located
-        for c in parse_text(text, p):
+        parsed = parse_text(text, p)
+        if not parsed:
+            raise InputError(p, "no chronicle in this file (expected 'chronicle NAME' … 'end')")
+        for c in parsed:
             if c.name in seen:
                 first = seen[c.name]
                 raise InputError(
@@ -559,13 +562,27 @@ class _Builder:
                     raise self.err(
                         f"within {b} - {a} goes backwards: '{a}' must come before '{b}'", b_tok
                     )
+                upper = None
                 if "upper" in sides:
                     d_tok = sides["upper"]
                     seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
+                    if seconds <= 0:
+                        raise self.err(
+                            f"within {b} - {a} <= {d_tok} can never hold: '{a}' comes before "
+                            f"'{b}', at least one tick earlier",
+                            d_tok,
+                        )
+                    upper = seconds
                     bounds.append(Bound(a, b, seconds, False, *self.where(stmt)))
                 if "lower" in sides:
                     d_tok = sides["lower"]
                     seconds = parse_duration(str(d_tok), self.path, d_tok.line, d_tok.column)
+                    if upper is not None and seconds > upper:
+                        raise self.err(
+                            f"within {d_tok} <= {b} - {a} <= {sides['upper']} can never hold: "
+                            f"the lower bound is above the upper one",
+                            d_tok,
+                        )
                     if order[b] != order[a] + 1:
                         raise self.err(
                             f"a lower bound relates consecutive points only: {a} and {b} are "

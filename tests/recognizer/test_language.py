@@ -109,6 +109,18 @@ BAD = {
         1,
         "lo < hi",
     ),
+    "upper_bound_zero": (
+        body("points a < b", "[a, b] hi(S)", "within b - a <= 0s"),
+        4,
+        19,
+        "can never hold",
+    ),
+    "lower_above_upper": (
+        body("points a < b", "[a, b] hi(S)", "within 5s <= b - a <= 2s"),
+        4,
+        10,
+        "the lower bound is above the upper one",
+    ),
     "within_backwards": (
         body("points a < b", "[a, b] hi(S)", "within a - b <= 1s"),
         4,
@@ -170,3 +182,14 @@ def test_check_through_a_real_process(tmp_path):
     )
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{path}:3:7: undeclared point 'c'; declared: a, b"
+
+
+def test_a_file_without_a_chronicle_is_an_error(tmp_path):
+    from ddp.errors import InputError
+    from ddp.recognizer.language import load_chronicles
+
+    empty = tmp_path / "empty.chr"
+    empty.write_text("# nothing yet\nsignal default hi=0.8\n")
+    with pytest.raises(InputError) as info:
+        load_chronicles([empty])
+    assert str(info.value).startswith(f"{empty}:1:1: no chronicle in this file")
