@@ -1,12 +1,17 @@
 """Suite-wide policy: a skipped test is a failure unless it is listed here with its reason.
 
 A test that skips when something is missing cannot fail, so the session exits non-zero
-when any test outside ``ALLOWED_SKIPS`` was skipped (or xfailed).
+when any test outside ``ALLOWED_SKIPS`` was skipped (or xfailed). Hypothesis keeps no
+example database (``.hypothesis/``): tests write nothing into the checkout.
 """
 
 from __future__ import annotations
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("ddp", database=None, deadline=None)
+settings.load_profile("ddp")
 
 # test node id -> why skipping it is right (none today)
 ALLOWED_SKIPS: dict[str, str] = {}
