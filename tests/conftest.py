@@ -7,11 +7,17 @@ example database (``.hypothesis/``): tests write nothing into the checkout.
 
 from __future__ import annotations
 
+import tempfile
+
 import pytest
 from hypothesis import settings
+from hypothesis.configuration import set_hypothesis_home_dir
 
 settings.register_profile("ddp", database=None, deadline=None)
 settings.load_profile("ddp")
+# hypothesis also caches what it learns about the code (``.hypothesis/constants``): in the
+# system's temporary directory, not in the checkout
+set_hypothesis_home_dir(tempfile.mkdtemp(prefix="ddp-hypothesis-"))
 
 # test node id -> why skipping it is right (none today)
 ALLOWED_SKIPS: dict[str, str] = {}
