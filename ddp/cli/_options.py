@@ -27,6 +27,27 @@ def log_and_chronicles(*, required: bool, help: str) -> Callable[[Any], Any]:
     return decorate
 
 
+def parallel_options(workers_help: str, ray_help: str) -> Callable[[Any], Any]:
+    """``--workers N`` and ``--ray [ADDRESS]`` (a local Ray without an address), as
+    ``workers`` and ``ray_address`` (None when not given, "" for a local Ray)."""
+
+    def decorate(command: Any) -> Any:
+        command = click.option(
+            "--ray",
+            "ray_address",
+            is_flag=False,
+            flag_value="",
+            default=None,
+            metavar="[ADDRESS]",
+            help=ray_help,
+        )(command)
+        return click.option(
+            "--workers", type=click.IntRange(1, 4096), default=None, help=workers_help
+        )(command)
+
+    return decorate
+
+
 class FiniteFloat(click.ParamType):
     """A finite number (no ``nan``, ``inf`` or overflow to it), above ``low`` (or at it,
     with ``low_open=False``) and at most ``high``."""

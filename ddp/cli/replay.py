@@ -14,7 +14,7 @@ from pathlib import Path
 
 import click
 
-from ddp.cli._options import log_and_chronicles
+from ddp.cli._options import log_and_chronicles, parallel_options
 
 
 def _log_or_run(command):
@@ -83,20 +83,9 @@ def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
     type=click.Path(dir_okay=False),
     help="Also draw the log and occurrences (PNG/SVG).",
 )
-@click.option(
-    "--workers",
-    type=click.IntRange(1, 4096),
-    default=None,
-    help="Batch replay (LOG a glob such as 'runs/**/activations.parquet'): logs at once.",
-)
-@click.option(
-    "--ray",
-    "ray_address",
-    is_flag=False,
-    flag_value="",
-    default=None,
-    metavar="[ADDRESS]",
-    help="Batch replay on Ray: a local Ray, or the cluster at ADDRESS. Needs 'ddp[ray]'.",
+@parallel_options(
+    "Batch replay (LOG a glob such as 'runs/**/activations.parquet'): logs at once.",
+    "Batch replay on Ray: a local Ray, or the cluster at ADDRESS. Needs 'ddp[ray]'.",
 )
 def replay(
     log: str,

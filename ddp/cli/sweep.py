@@ -11,7 +11,7 @@ from typing import Any
 
 import click
 
-from ddp.cli._options import POSITIVE
+from ddp.cli._options import POSITIVE, parallel_options
 
 
 def _out_dir(value: str | None) -> Path | None:
@@ -45,20 +45,9 @@ def _out_dir(value: str | None) -> Path | None:
 @click.option(
     "--seconds", type=POSITIVE, default=None, help="Simulated seconds (default: the scenario's)."
 )
-@click.option(
-    "--workers",
-    type=click.IntRange(1, 4096),
-    default=None,
-    help="Runs at once (default: the number of cores); with a local Ray, its num_cpus.",
-)
-@click.option(
-    "--ray",
-    "ray_address",
-    is_flag=False,
-    flag_value="",
-    default=None,
-    metavar="[ADDRESS]",
-    help="Run on Ray: a local Ray, or the cluster at ADDRESS (auto, HOST:PORT, "
+@parallel_options(
+    "Runs at once (default: the number of cores); with a local Ray, its num_cpus.",
+    "Run on Ray: a local Ray, or the cluster at ADDRESS (auto, HOST:PORT, "
     "ray://HOST:PORT). Needs pip install 'ddp[ray]'.",
 )
 @click.option(
