@@ -11,15 +11,18 @@ import click
 from ddp.errors import InputError
 
 
-def check_chronicles(path: Path) -> str:
+def check_chronicles(path: Path, together: list[Path] | None = None) -> str:
     """A chronicle file: syntax, points, intervals, keys, durations, variables; a note line
-    for each chronicle whose online recognition keeps all of some evidence."""
+    for each chronicle whose online recognition keeps all of some evidence. ``together``:
+    the chronicle files checked with it (``occurs`` may name a chronicle of another one)."""
     from ddp.recognizer.language import load_chronicles
     from ddp.recognizer.retention import unanchored_notes
 
-    chronicles = load_chronicles([path])
-    summary = f"{len(chronicles)} chronicle{'s' if len(chronicles) != 1 else ''}: {', '.join(chronicles.names)}"
-    return "\n".join([summary, *unanchored_notes(chronicles)])
+    loaded = load_chronicles(together or [path])
+    mine = [c for c in loaded if Path(str(c.path)) == path] if together else list(loaded)
+    names = ", ".join(c.name for c in mine)
+    summary = f"{len(mine)} chronicle{'s' if len(mine) != 1 else ''}: {names}"
+    return "\n".join([summary, *unanchored_notes(mine)])
 
 
 def is_scenario_file(path: Path) -> bool:
@@ -106,9 +109,22 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
             record |= {"at": str(exc.path), "line": exc.line, "col": exc.col}
             click.echo(json.dumps(record))
 
+    chronicle_files = [p for p in names if p.suffix.lower() == ".chr"]
+    together = None
+    if len(chronicle_files) > 1:  # the files together: names unique, occurs across files
+        from ddp.recognizer.language import load_chronicles
+
+        try:
+            load_chronicles(chronicle_files)
+            together = chronicle_files
+        except InputError:
+            pass  # each file alone below says what is wrong with it, then the set
     for path in names:
         try:
-            summary, *notes = _check_one(path).split("\n")
+            if together is not None and path in together:
+                summary, *notes = check_chronicles(path, together).split("\n")
+            else:
+                summary, *notes = _check_one(path).split("\n")
         except InputError as exc:
             report(path, exc)
             continue
@@ -119,8 +135,7 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
             click.echo(f"{path}: ok ({summary})")
             for note in notes:
                 click.echo(f"{path}: note: {note}")
-    chronicle_files = [p for p in names if p.suffix.lower() == ".chr"]
-    if len(chronicle_files) > 1 and not failed:  # the files together: names unique
+    if len(chronicle_files) > 1 and together is None and not failed:
         from ddp.recognizer.language import load_chronicles
 
         try:

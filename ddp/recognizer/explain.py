@@ -22,8 +22,16 @@ import numpy as np
 
 from ddp.logio import ActivationLog, as_log
 from ddp.recognizer.compiler import ABSENCE
-from ddp.recognizer.language import Bound, Chronicle, ChronicleSet, Gestalt, Holds, Item
-from ddp.recognizer.matching import check_signals, merge_facts, recognize
+from ddp.recognizer.language import (
+    Bound,
+    Chronicle,
+    ChronicleSet,
+    Gestalt,
+    Holds,
+    Item,
+    occurs_closure,
+)
+from ddp.recognizer.matching import check_signals, merge_facts, occurs_facts, recognize
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import LEVEL_NAMES, H, L, Qualitative, qualitative
 
@@ -186,6 +194,9 @@ def explain(
     log = as_log(log)
     c = chronicles[name]
     facts = list(facts)
+    inner = occurs_closure(chronicles, name)
+    if len(inner):  # ``occurs NAME``: NAME's occurrences as the facts they stand for
+        facts += occurs_facts(recognize(log, inner, facts), ChronicleSet((c,)))
     if c.choices:  # each conjunctive variant in turn
         check_signals(ChronicleSet((c,)), log.signals, log.path)
         each = tuple(

@@ -29,6 +29,18 @@ MAX_DURATION_S = 1e6
 # The most conjunctive variants a chronicle with alternatives (``or``) may have: the product
 # of the numbers of alternatives of its choices (each variant is compiled and solved).
 MAX_VARIANTS = 16
+# ``occurs NAME at P`` is a ``holds`` on this reserved predicate (a space: no chronicle can
+# write it), fed with one-tick fact intervals at the recognition ticks of NAME.
+OCCURS_PREFIX = "occurs "
+
+
+def occurs_predicate(name: str) -> str:
+    """The reserved fact predicate standing for the occurrences of chronicle ``name``.
+
+    >>> occurs_predicate("Enter")
+    'occurs Enter'
+    """
+    return OCCURS_PREFIX + name
 
 
 @dataclass(frozen=True)
@@ -130,7 +142,16 @@ class Holds:
     column: int = field(default=0, compare=False)
 
     def __str__(self) -> str:
+        if self.occurs is not None:
+            return f"occurs {self.occurs} at {self.point}"
         return f"holds {self.predicate}({', '.join(self.args)}) at {self.point}"
+
+    @property
+    def occurs(self) -> str | None:
+        """The chronicle of ``occurs NAME at P`` (extension), None for a belief-base fact."""
+        if self.predicate.startswith(OCCURS_PREFIX):
+            return self.predicate[len(OCCURS_PREFIX) :]
+        return None
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -206,6 +227,11 @@ class Chronicle:
     @property
     def parameterized(self) -> bool:
         return bool(self.holds)
+
+    @property
+    def occurs(self) -> tuple[Holds, ...]:
+        """Its ``occurs NAME at P`` conditions (extension)."""
+        return tuple(h for h in self.holds if h.occurs is not None)
 
     def tick_params(self, signal: str, dt_s: float) -> TickParams:
         return self.params.get(signal, SignalParams()).ticks(dt_s)
@@ -367,7 +393,92 @@ def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
                 )
             seen[c.name] = c
             out.append(c)
-    return ChronicleSet(tuple(out))
+    chronicles = ChronicleSet(tuple(out))
+    occurs_layers(chronicles)  # an unknown NAME or a cycle of ``occurs``: located errors
+    return chronicles
+
+
+def occurs_layers(chronicles: ChronicleSet, strict: bool = True) -> list[ChronicleSet]:
+    """The chronicles in layers for ``occurs NAME at P`` (extension): the first layer uses
+    no other chronicle, each later one only chronicles of earlier layers, each chronicle as
+    early as possible. One layer when no chronicle uses ``occurs``. InputError, located at
+    the ``occurs`` statement, for a NAME not in the set or a cycle (a chronicle occurring in
+    itself, directly or through others). With ``strict=False`` a NAME not in the set is no
+    error: its ``occurs NAME`` facts are the caller's (``recognize(..., facts)``).
+
+    >>> text = "chronicle A\\n points a < t\\n [a, t] hi(X)\\nend\\n"
+    >>> text += "chronicle B\\n points a < t\\n [a, t] hi(Y)\\n occurs A at a\\nend\\n"
+    >>> [s.names for s in occurs_layers(ChronicleSet(tuple(parse_text(text))))]
+    [['A'], ['B']]
+    """
+    by_name = {c.name: c for c in chronicles}
+    for c in chronicles:
+        for h in c.occurs:
+            if h.occurs not in by_name and strict:
+                raise InputError(
+                    c.path,
+                    f"occurs {h.occurs}: no chronicle '{h.occurs}' among those loaded "
+                    f"({', '.join(by_name)})",
+                    h.line or c.line,
+                    h.column or 1,
+                )
+    level: dict[str, int] = {}
+    state: dict[str, int] = {}  # 1: being visited, 2: done
+
+    def visit(c: Chronicle, path: list[str]) -> int:
+        if state.get(c.name) == 2:
+            return level[c.name]
+        state[c.name] = 1
+        depth = 0
+        for h in c.occurs:
+            inner = by_name.get(h.occurs)
+            if inner is None:
+                continue
+            if state.get(inner.name) == 1:
+                cycle = [*path[path.index(inner.name) :], inner.name]
+                raise InputError(
+                    c.path,
+                    f"occurs {inner.name}: a cycle of chronicles, "
+                    f"{' occurs in '.join(reversed(cycle))}; a chronicle cannot occur in "
+                    "itself, directly or through others",
+                    h.line or c.line,
+                    h.column or 1,
+                )
+            depth = max(depth, visit(inner, [*path, inner.name]) + 1)
+        state[c.name] = 2
+        level[c.name] = depth
+        return depth
+
+    for c in chronicles:
+        visit(c, [c.name])
+    n = max(level.values(), default=0) + 1
+    return [ChronicleSet(tuple(c for c in chronicles if level[c.name] == k)) for k in range(n)]
+
+
+def occurs_closure(chronicles: ChronicleSet, name: str) -> ChronicleSet:
+    """The chronicles that ``name`` names in ``occurs``, directly or through others."""
+    by_name = {c.name: c for c in chronicles}
+    todo = [h.occurs for h in by_name[name].occurs]
+    seen: dict[str, None] = {}
+    while todo:
+        n = todo.pop()
+        if n in by_name and n not in seen:
+            seen[n] = None
+            todo += [h.occurs for h in by_name[n].occurs]
+    return ChronicleSet(tuple(c for c in chronicles if c.name in seen))
+
+
+def occurs_delays(chronicles: ChronicleSet, dt_s: float) -> dict[str, int]:
+    """Per chronicle its online delay bound ``D`` in ticks: its largest minimum run length,
+    plus, with ``occurs NAME``, the largest delay of the chronicles it names (an occurrence
+    of NAME at ``t`` is known by ``t + D_NAME - 1``)."""
+    out: dict[str, int] = {}
+    for layer in occurs_layers(chronicles, strict=False):
+        for c in layer:
+            out[c.name] = c.max_min_duration(dt_s) + max(
+                (out.get(h.occurs, 0) for h in c.occurs), default=0
+            )
+    return out
 
 
 def parse_duration(text: str, path, line: int, col: int) -> float:
@@ -603,6 +714,10 @@ class _Builder:
                         fact_args = self.args(child)
                     else:
                         fact_point = point(child)
+            elif kind == "occurs":
+                inner = str(stmt.children[0])
+                at = point(stmt.children[1]) if len(stmt.children) > 1 else points[-1]
+                holds.append(Holds(occurs_predicate(inner), (), at, *self.where(stmt)))
             elif kind == "holds":
                 pred = str(stmt.children[0])
                 args = self.args(stmt.children[1])

@@ -11,7 +11,7 @@ from ddp.errors import InputError
 from ddp.logio import ActivationLog, as_log
 from ddp.recognizer import asp_parts
 from ddp.recognizer.compiler import Channel, Program, compile_chronicles, q
-from ddp.recognizer.language import ChronicleSet
+from ddp.recognizer.language import ChronicleSet, occurs_layers, occurs_predicate
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.qualitative import H, L, Qualitative, qualitative
 from ddp.recognizer.symbols import (
@@ -328,9 +328,38 @@ def to_occurrences(
 def recognize(
     log: ActivationLog | pl.DataFrame, chronicles: ChronicleSet, facts: Iterable[FactInterval] = ()
 ) -> list[Occurrence]:
-    """Every occurrence of every chronicle in the log (offline), ordered by tick."""
+    """Every occurrence of every chronicle in the log (offline), ordered by tick.
+
+    With ``occurs NAME at P`` (extension) the chronicles are recognized in layers
+    (:func:`~ddp.recognizer.language.occurs_layers`), each layer with the occurrences of
+    the earlier ones as one-tick facts at their recognition ticks (:func:`occurs_facts`).
+    """
     log = as_log(log)
     check_signals(chronicles, log.signals, log.path)
+    layers = occurs_layers(chronicles, strict=False)
+    if len(layers) > 1:
+        facts = list(facts)
+        found: list[Occurrence] = []
+        for layer in layers:
+            found += _recognize_layer(log, layer, [*facts, *occurs_facts(found, layer)])
+        return sorted(found, key=lambda o: (o.tick, o.chronicle))
+    return _recognize_layer(log, chronicles, facts)
+
+
+def occurs_facts(occurrences: Iterable[Occurrence], users: ChronicleSet) -> list[FactInterval]:
+    """The one-tick facts ``occurs NAME`` at the recognition ticks of the occurrences of
+    the chronicles that ``users`` name in ``occurs`` statements (any binding of NAME)."""
+    wanted = {h.occurs for c in users for h in c.occurs}
+    return [
+        FactInterval(occurs_predicate(o.chronicle), (), o.tick, o.tick)
+        for o in occurrences
+        if o.chronicle in wanted
+    ]
+
+
+def _recognize_layer(
+    log: ActivationLog, chronicles: ChronicleSet, facts: Iterable[FactInterval]
+) -> list[Occurrence]:
     program = compile_chronicles(chronicles, log.dt_s)
     quals = extract(log, program)
     matches = solve(program, qualitative_facts(quals, log.n_ticks, facts, program.absences))

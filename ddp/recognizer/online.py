@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
-from ddp.recognizer.language import ChronicleSet
+from ddp.recognizer.language import ChronicleSet, occurs_delays, occurs_layers, occurs_predicate
 from ddp.recognizer.matching import (
     ChannelFacts,
     check_signals,
@@ -183,9 +183,14 @@ class OnlineRecognizer:
         signals: Sequence[str],
         dt_s: float,
         horizon_s: float | None = None,
+        _delays: dict[str, int] | None = None,
     ) -> None:
         signals = list(signals)
         check_signals(chronicles, signals)
+        layers = [chronicles] if _delays is not None else occurs_layers(chronicles, False)
+        if len(layers) > 1:  # ``occurs NAME at P``: one recognizer per layer, chained
+            self._layered(chronicles, layers, signals, dt_s, horizon_s)
+            return
         self.signals = signals
         self._n_signals = len(signals)
         self.chronicles = chronicles
@@ -199,8 +204,13 @@ class OnlineRecognizer:
         self._tol = np.array([ch.params.tol for ch in chans])
         self._min = {H: [ch.params.min_hi for ch in chans], L: [ch.params.min_lo for ch in chans]}
         self._delay = {cc.name: cc.max_min_duration for cc in self.program.chronicles}
+        if _delays:  # a layer of chronicles with ``occurs``: the inner delays added
+            self._delay = {n: _delays.get(n, d) for n, d in self._delay.items()}
         index = self._index = {(ch.signal, ch.params): i for i, ch in enumerate(chans)}
-        self._parts = [_Part.of(cc, index, dt_s) for cc in self.program.chronicles]
+        self._parts = [
+            replace(_Part.of(cc, index, dt_s), delay=self._delay[cc.name])
+            for cc in self.program.chronicles
+        ]
         self._joint: dict[tuple[str, ...], tuple[Program, dict[int, str]]] = {}
         n_points = max((len(cc.points) for cc in self.program.chronicles), default=2)
         bound_sum = max(
@@ -215,7 +225,7 @@ class OnlineRecognizer:
         self._structures = [
             replace(
                 Structure.of(v, {s: index[(s, ch.params)] for s, ch in v.channels.items()}),
-                delay=cc.max_min_duration,
+                delay=self._delay[cc.name],
             )
             for cc in self.program.chronicles
             for v in cc.conjunctive
@@ -261,6 +271,74 @@ class OnlineRecognizer:
         self._next_confirm = np.iinfo(np.int64).max
         self._reported: dict[tuple, int] = {}
         self.calls = 0
+
+    def _layered(
+        self,
+        chronicles: ChronicleSet,
+        layers: list[ChronicleSet],
+        signals: list[str],
+        dt_s: float,
+        horizon_s: float | None,
+    ) -> None:
+        """Chronicles with ``occurs NAME at P`` (extension): a recognizer per layer
+        (:func:`~ddp.recognizer.language.occurs_layers`); each row goes through them in
+        order, and the occurrences a layer reports become one-tick facts ``occurs NAME``
+        at their recognition ticks for the later layers, asserted before those push the
+        row. A chronicle's delay adds the largest delay of the chronicles it names, so its
+        occurrences are decided only once theirs are known."""
+        self.signals = signals
+        self._n_signals = len(signals)
+        self.chronicles = chronicles
+        self.dt_s = dt_s
+        self.program = compile_chronicles(chronicles, dt_s)
+        self.tick = -1
+        self.calls = 0
+        delays = occurs_delays(chronicles, dt_s)
+        self._layers = [
+            OnlineRecognizer(layer, signals, dt_s, horizon_s, _delays=delays) for layer in layers
+        ]
+        # per layer: the chronicles of earlier layers it names, and its later layers' users
+        self._wanted = [{h.occurs for c in layer for h in c.occurs} for layer in layers]
+        self.push = self._push_layers  # type: ignore[method-assign]
+        self.finish = self._finish_layers  # type: ignore[method-assign]
+        self.assert_fact = self._assert_layers  # type: ignore[method-assign]
+        self.retract_fact = self._retract_layers  # type: ignore[method-assign]
+
+    def _feed(self, k: int, found: list[Occurrence]) -> None:
+        """Give layer ``k`` the occurrences found so far that it names."""
+        rec, wanted = self._layers[k], self._wanted[k]
+        for o in found:
+            if o.chronicle in wanted:
+                pred = occurs_predicate(o.chronicle)
+                rec.assert_fact(pred, (), o.tick)
+                rec.retract_fact(pred, (), o.tick)
+
+    def _push_layers(self, values: Sequence[float] | np.ndarray) -> list[Occurrence]:
+        found: list[Occurrence] = []
+        for k, rec in enumerate(self._layers):
+            if k:
+                self._feed(k, found)
+            found += rec.push(values)
+        self.tick = self._layers[0].tick
+        self.calls = sum(rec.calls for rec in self._layers)
+        return found
+
+    def _finish_layers(self) -> list[Occurrence]:
+        found: list[Occurrence] = []
+        for k, rec in enumerate(self._layers):
+            if k:
+                self._feed(k, found)
+            found += rec.finish()
+        self.calls = sum(rec.calls for rec in self._layers)
+        return found
+
+    def _assert_layers(self, predicate: str, args: tuple[str, ...], start_tick: int) -> None:
+        for rec in self._layers:
+            rec.assert_fact(predicate, args, start_tick)
+
+    def _retract_layers(self, predicate: str, args: tuple[str, ...], end_tick: int) -> None:
+        for rec in self._layers:
+            rec.retract_fact(predicate, args, end_tick)
 
     # ------------------------------------------------------------------ belief-base facts
     def assert_fact(self, predicate: str, args: tuple[str, ...], start_tick: int) -> None:

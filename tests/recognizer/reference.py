@@ -603,3 +603,41 @@ def render(
             lines.append(f"  fact {fact} at {at}")
         lines.append("end")
     return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------------------
+# Chronicles over chronicles (extension): ``occurs NAME at P``
+# ---------------------------------------------------------------------------------------
+
+
+def occurs_pred(name: str) -> str:
+    """The reserved predicate of ``occurs NAME`` (docs/chronicles.md): a name with a space."""
+    return "occurs " + name
+
+
+def recognize_occurs(
+    data: Mapping[str, Sequence[float]],
+    params: Mapping[str, Params],
+    inner: Chron,
+    outer: Chron,
+) -> list[RefOccurrence]:
+    """The brute force applied twice: the occurrences of ``inner``, then those of ``outer``
+    whose ``holds`` on :func:`occurs_pred` ``(inner.name)`` asks for a one-tick fact at each
+    recognition tick of ``inner`` (``outer`` has no other holds, so no binding)."""
+    facts = [(occurs_pred(inner.name), (), o.tick, o.tick) for o in recognize(data, params, inner)]
+    if not facts:
+        return []
+    return [o for _, o in recognize_with_facts(data, params, outer, facts)]
+
+
+def render_occurs(
+    inner: Chron, outer: Chron, params: Mapping[str, Params], dt_s: float, point: int | None
+) -> str:
+    """Chronicle text for ``inner`` and ``outer``, the latter with ``occurs inner.name``
+    (at ``outer.points[point]``, or the recognition point without ``at`` when None)."""
+    from dataclasses import replace
+
+    text = render((inner, replace(outer, holds=())), params, dt_s)
+    assert text.endswith("end\n")
+    at = "" if point is None else f" at {outer.points[point]}"
+    return text[: -len("end\n")] + f"  occurs {inner.name}{at}\nend\n"
