@@ -102,7 +102,9 @@ def replay(
 
     Prints a table of occurrences (chronicle, time, fact, witness), or with --json one
     object a line: {"chronicle", "tick", "time", "points", "fact": {"name", "tick",
-    "time"[, "args"]}[, "reported_tick"]}. Exit 0 when something was recognized, 1 when
+    "time"[, "args"]}[, "reported_tick"]}, then, when a chronicle has ``ends``, one
+    {"span": {"fact", "args", "start_tick", "end_tick", "start_time", "end_time",
+    "started_by", "ended_by"}} per durative fact span. Exit 0 when something was recognized, 1 when
     the log holds no occurrence, 2 for bad input (a malformed log or chronicle file, or a
     chronicle using a signal the log lacks).
 
@@ -140,12 +142,24 @@ def replay(
     if as_json:
         for o in occs:
             click.echo(json.dumps(o.to_json(online=online)))
+        _spans(occs, chronicles, activation_log)
     else:
         _table(occs, online)
     if not occs:
         click.echo("ddp replay: no occurrence", err=True)
         return 1
     return 0
+
+
+def _spans(occs, chronicles, activation_log) -> None:
+    """One ``{"span": …}`` line per durative fact span (when some chronicle has ``ends``)."""
+    from ddp.recognizer.spans import fact_spans, has_ends
+
+    if not has_ends(chronicles):
+        return
+    time0 = float(activation_log.frame.get_column("time")[0])
+    for span in fact_spans(occs, chronicles):
+        click.echo(json.dumps(span.to_json(activation_log.dt_s, time0)))
 
 
 def _batch(

@@ -17,15 +17,18 @@ from ddp.recognizer.language import (
 from ddp.recognizer.matching import recognize
 from ddp.recognizer.occurrence import FactInterval, Occurrence
 from ddp.recognizer.online import OnlineRecognizer
+from ddp.recognizer.spans import FactSpan, fact_spans
 
 __all__ = [
     "Chronicle",
     "ChronicleSet",
     "FactInterval",
+    "FactSpan",
     "Occurrence",
     "OnlineRecognizer",
     "SignalParams",
     "load_chronicles",
     "parse_text",
+    "fact_spans",
     "recognize",
 ]

@@ -159,6 +159,18 @@ class Holds:
 
 
 @dataclass(frozen=True)
+class Ends:
+    """``ends F(args) at point`` (extension): an occurrence ends the durative fact ``F``
+    (``args`` empty: any arguments) at the point's tick (:mod:`ddp.recognizer.spans`)."""
+
+    fact: str
+    args: tuple[str, ...]
+    point: str
+    line: int = field(default=0, compare=False)
+    column: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
 class Chronicle:
     """A defining chronicle: strictly increasing points, gestalts, bounds and its fact."""
 
@@ -173,6 +185,7 @@ class Chronicle:
     holds: tuple[Holds, ...] = ()
     lower_bounds: tuple[Bound, ...] = ()  # ``within D <= Pk+1 - Pk``: consecutive points
     choices: tuple[Choice, ...] = ()  # ``[Pi, Pj] Q or Q …``: alternatives (extension)
+    ends: tuple[Ends, ...] = ()  # ``ends F(args) at P``: durative facts it ends (extension)
     params: dict[str, SignalParams] = field(default_factory=dict, compare=False)
     path: Path | None = field(default=None, compare=False)
     line: int = field(default=1, compare=False)
@@ -395,6 +408,9 @@ def load_chronicles(paths: Iterable[str | Path]) -> ChronicleSet:
             out.append(c)
     chronicles = ChronicleSet(tuple(out))
     occurs_layers(chronicles)  # an unknown NAME or a cycle of ``occurs``: located errors
+    from ddp.recognizer.spans import check_ends
+
+    check_ends(chronicles)  # ``ends F`` for a fact no chronicle starts: located
     return chronicles
 
 
@@ -605,6 +621,7 @@ class _Builder:
         n_variants = 1
         fact, fact_args, fact_point, trigger = name, (), None, None
         fact_node = None
+        ends: list[tuple[Ends, object]] = []
         for stmt in body:
             if stmt.data == "points":
                 if points is not None:
@@ -718,6 +735,14 @@ class _Builder:
                 inner = str(stmt.children[0])
                 at = point(stmt.children[1]) if len(stmt.children) > 1 else points[-1]
                 holds.append(Holds(occurs_predicate(inner), (), at, *self.where(stmt)))
+            elif kind == "ends":
+                ended, e_args, at = str(stmt.children[0]), (), points[-1]
+                for child in stmt.children[1:]:
+                    if hasattr(child, "data"):
+                        e_args = self.args(child)
+                    else:
+                        at = point(child)
+                ends.append((Ends(ended, e_args, at, *self.where(stmt)), stmt))
             elif kind == "holds":
                 pred = str(stmt.children[0])
                 args = self.args(stmt.children[1])
@@ -740,6 +765,15 @@ class _Builder:
                 raise self.err(
                     f"fact variable '{a}' is not bound by any 'holds' statement", fact_node
                 )
+        for e, e_node in ends:
+            for a in e.args:
+                if a.startswith("?") and a not in bound_vars:
+                    raise self.err(
+                        f"ends {e.fact}: variable '{a}' is not bound by any 'holds' statement "
+                        f"of chronicle '{name}' (bind it, or write 'ends {e.fact}' for any "
+                        "arguments)",
+                        e_node,
+                    )
         return Chronicle(
             name=name,
             points=points,
@@ -752,6 +786,7 @@ class _Builder:
             holds=tuple(holds),
             lower_bounds=tuple(lower_bounds),
             choices=tuple(choices),
+            ends=tuple(e for e, _ in ends),
             path=Path(self.path) if self.path is not None else None,
             line=name_tok.line,
         )

@@ -320,6 +320,7 @@ def to_occurrences(
                 fact_args=args,
                 fact_tick=fact_tick,
                 fact_time=round(time0 + fact_tick * dt_s, 9),
+                binding=env,
             )
         )
     return out

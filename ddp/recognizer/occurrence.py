@@ -33,6 +33,8 @@ class Occurrence:
     fact_tick: int
     fact_time: float
     reported_tick: int | None = None
+    # the values of its variables (``?x`` -> constant), for ``ends F(?x)`` (extension)
+    binding: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def fact_atom(self) -> str:
         """``InRoom`` or ``InRoom(roomb)``."""

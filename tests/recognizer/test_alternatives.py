@@ -1,4 +1,4 @@
-"""Alternatives within a gestalt (``[a, b] Q or Q ...``, issue 12): the union of the
+"""Alternatives within a gestalt (``[a, b] Q or Q ...``): the union of the
 conjunctive variants' recognition ticks, merged before occurrences are dated.
 
 Small named cases pin the meaning to the tick; random cases compare offline and online

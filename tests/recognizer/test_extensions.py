@@ -1,4 +1,4 @@
-"""Issue 12's language extensions on small named cases: lower bounds in ``within``,
+"""The language extensions on small named cases: lower bounds in ``within``,
 absences (``no K(S)``), and the located errors of ``ddp check`` / ``ddp replay``.
 
 The random cases against the brute-force reference (``reference.py``: ``NO_KINDS``,

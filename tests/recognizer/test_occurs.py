@@ -1,4 +1,4 @@
-"""Chronicles over chronicles (issue 12): ``occurs NAME at P`` (docs/chronicles.md).
+"""Chronicles over chronicles: ``occurs NAME at P`` (docs/chronicles.md).
 
 ``occurs NAME at P`` holds when NAME has an occurrence whose recognition tick is P's tick.
 """
