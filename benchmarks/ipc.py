@@ -5,7 +5,7 @@ both as fresh processes of this interpreter, with the same time limit: Fast Down
 own driver as up-fast-downward ships it (``fast-downward.py --alias lama-first DOMAIN
 PROBLEM``) and ``python -m ddp.cli plan DOMAIN PROBLEM --json`` (start-up, reading,
 translation, search and validation included). Prints one row per problem, the median
-ratio of wall times and the largest difference. Targets (issue 9): ``ddp plan`` solves
+ratio of wall times and the largest difference. Targets: ``ddp plan`` solves
 everything Fast Downward solves, at most 1 s slower on every problem.
 
     python benchmarks/ipc.py [--repeat N] [--timeout S] [NAME ...]

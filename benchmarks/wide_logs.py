@@ -1,4 +1,4 @@
-"""Wide logs and bounded work: figures for issue 10's "linear, bounded" claims.
+"""Wide logs and bounded work: figures for the "linear, bounded" claims of the log readers.
 
 - ``read_log`` (read + validate) of CSV logs 1,000 to 20,000 columns wide: the time
   should grow linearly with the width (the issue measured 93 s at 20,000);
