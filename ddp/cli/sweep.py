@@ -86,15 +86,7 @@ def sweep(
     """
     from ddp.cli.run import resolve_scenario
     from ddp.scenario.config import MAX_SECONDS
-    from ddp.sweep import (
-        claim_sweep_dir,
-        engine,
-        make_cases,
-        parse_seeds,
-        run_sweep,
-        validate,
-        write_plan,
-    )
+    from ddp.sweep import engine, parse_seeds, prepare_sweep, run_sweep
     from ddp.sweep.engines import check_address
 
     if seconds is not None and seconds > MAX_SECONDS:
@@ -108,22 +100,11 @@ def sweep(
         _need_ray()
     n_workers = workers or os.cpu_count() or 1
     path = resolve_scenario(scenario)
-    name = validate(path, seed_list[0], arenas, deliveries)
     chosen = engine(n_workers, None if ray_address is None else (ray_address or True))
-    directory = claim_sweep_dir(out, name)
-    cases = make_cases(path, seed_list, arenas, deliveries, seconds, directory)
-    write_plan(
-        directory,
-        cases,
-        chosen.name,
-        n_workers,
-        scenario=str(path),
-        seeds=seeds,
-        arenas=[str(a) for a in arenas],
-        deliveries=list(deliveries),
-        seconds=seconds,
-        ray=ray_address,
+    plan = prepare_sweep(
+        path, seed_list, arenas, deliveries, seconds, chosen, n_workers, out, ray=ray_address
     )
+    name, cases, directory = plan.name, plan.cases, plan.directory
     from rich.console import Console
     from rich.progress import (
         BarColumn,

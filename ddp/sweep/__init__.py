@@ -16,7 +16,9 @@ result.frame()      # the summary table (also out/summary.parquet)
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from ddp.sweep.cases import Case, claim_sweep_dir, make_cases, parse_seeds, validate
 from ddp.sweep.driver import SweepResult, run_sweep, write_plan
@@ -35,6 +37,7 @@ __all__ = [
     "Outcome",
     "PoolEngine",
     "Pooled",
+    "PreparedSweep",
     "RayEngine",
     "RunRecord",
     "SerialEngine",
@@ -47,6 +50,7 @@ __all__ = [
     "parse_seeds",
     "pooled",
     "pose_errors_m",
+    "prepare_sweep",
     "replay_many",
     "run_case",
     "run_sweep",
@@ -89,8 +93,34 @@ def sweep(
     seeds = list(seeds)
     if not seeds:
         raise ValueError("no seeds")
-    name = validate(scenario, seeds[0], arenas, deliveries)
     chosen = engine_ if engine_ is not None else engine(workers, ray)
+    plan = prepare_sweep(scenario, seeds, arenas, deliveries, seconds, chosen, workers, out)
+    return run_sweep(plan.cases, plan.directory, chosen, workers, on_record, task)
+
+
+@dataclass(frozen=True)
+class PreparedSweep:
+    """A validated sweep, its directory claimed and ``sweep.json`` written."""
+
+    name: str
+    cases: list[Case]
+    directory: Path
+
+
+def prepare_sweep(
+    scenario: str | Path,
+    seeds: Sequence[int],
+    arenas: Sequence[str | Path],
+    deliveries: Sequence[str],
+    seconds: float | None,
+    chosen: Engine,
+    workers: int,
+    out: str | Path | None,
+    **asked: Any,
+) -> PreparedSweep:
+    """Validate everything (before anything is written), claim the sweep directory and
+    write ``sweep.json`` (what was asked, ``asked`` included, and the cases)."""
+    name = validate(scenario, seeds[0], arenas, deliveries)
     directory = claim_sweep_dir(out, name)
     cases = make_cases(scenario, seeds, arenas, deliveries, seconds, directory)
     write_plan(
@@ -99,9 +129,10 @@ def sweep(
         chosen.name,
         workers,
         scenario=str(scenario),
-        seeds=seeds,
+        seeds=list(seeds),
         arenas=[str(a) for a in arenas],
         deliveries=list(deliveries),
         seconds=seconds,
+        **asked,
     )
-    return run_sweep(cases, directory, chosen, workers, on_record, task)
+    return PreparedSweep(name, cases, directory)
