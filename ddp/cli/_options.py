@@ -9,8 +9,11 @@ from typing import Any
 import click
 
 
-def log_and_chronicles(*, required: bool, help: str) -> Callable[[Any], Any]:
-    """The ``LOG`` argument and a repeatable ``--chronicles/-c FILE.chr`` option."""
+def log_and_chronicles(
+    *, required: bool, help: str, run_dirs: bool = False
+) -> Callable[[Any], Any]:
+    """The ``LOG`` argument and a repeatable ``--chronicles/-c FILE.chr`` option;
+    ``run_dirs``: LOG may also be a run directory (its activations and belief facts)."""
 
     def decorate(command: Any) -> Any:
         command = click.option(
@@ -22,7 +25,8 @@ def log_and_chronicles(*, required: bool, help: str) -> Callable[[Any], Any]:
             type=click.Path(dir_okay=False),
             help=help,
         )(command)
-        return click.argument("log", type=click.Path(dir_okay=False))(command)
+        log_type = click.Path() if run_dirs else click.Path(dir_okay=False)
+        return click.argument("log", type=log_type)(command)
 
     return decorate
 

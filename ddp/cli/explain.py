@@ -5,12 +5,11 @@ from __future__ import annotations
 import click
 
 from ddp.cli._options import NON_NEGATIVE, POSITIVE, log_and_chronicles
-from ddp.cli.replay import _log_or_run, belief_intervals, resolve_log
+from ddp.cli.replay import belief_intervals, resolve_log
 
 
-@_log_or_run
 @click.command(name="explain")
-@log_and_chronicles(required=True, help="Chronicle file (.chr); repeat for several.")
+@log_and_chronicles(required=True, help="Chronicle file (.chr); repeat for several.", run_dirs=True)
 @click.argument("name")
 @click.option(
     "--near",

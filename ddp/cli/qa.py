@@ -9,19 +9,11 @@ import click
 from ddp.cli._options import log_and_chronicles
 
 
-def _log_or_run(command):
-    """``LOG`` as a file or a run directory (the shared option takes files only)."""
-    for param in command.params:
-        if param.name == "log":
-            param.type = click.Path()
-    return command
-
-
-@_log_or_run
 @click.command(name="qa")
 @log_and_chronicles(
     required=False,
     help="Use the signal parameters of these chronicle files (default: hi=0.8 lo=0.2 min=1 tick tol=0.05 for every signal).",
+    run_dirs=True,
 )
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON object instead of tables.")
 @click.option(

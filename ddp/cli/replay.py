@@ -17,14 +17,6 @@ import click
 from ddp.cli._options import log_and_chronicles, parallel_options
 
 
-def _log_or_run(command):
-    """``LOG`` as a file or a run directory (the shared option takes files only)."""
-    for param in command.params:
-        if param.name == "log":
-            param.type = click.Path()
-    return command
-
-
 def resolve_log(log: str, facts_file: str | None) -> tuple[Path, Path | None]:
     """The log file and the facts file: a run directory gives its ``activations.parquet``
     and, unless ``facts_file`` is given, its ``facts.jsonl`` (if there is one)."""
@@ -61,11 +53,11 @@ def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
     return out
 
 
-@_log_or_run
 @click.command(name="replay")
 @log_and_chronicles(
     required=True,
     help="Chronicle file (.chr); repeat for several.",
+    run_dirs=True,
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object per occurrence and line.")
 @click.option(
