@@ -137,6 +137,17 @@ class TomlDoc:
             raise InputError(self.path, f"'{name}' must be a table", line, col)
         return Table(self, name, value)
 
+    def tables(self, name: str) -> list[Table]:
+        """The entries of the array of tables ``[[name]]``, each pointing at its own lines;
+        a key ``name`` that is not an array of tables is an error at it."""
+        value = self.data.get(name, [])
+        if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+            line, col = Locator(self.text).key("", None, name)
+            raise InputError(
+                self.path, f"'{name}' must be an array of tables ([[{name}]])", line, col
+            )
+        return [Table(self, name, v, index=i) for i, v in enumerate(value)]
+
 
 @dataclass(frozen=True)
 class Table:
@@ -147,6 +158,7 @@ class Table:
     data: Mapping[str, Any]
     # keys whose value came from elsewhere than the file (e.g. ``--fault``): key -> source
     sources: Mapping[str, str] = field(default_factory=dict)
+    index: int | None = None  # the entry of an array of tables ([[name]])
 
     @property
     def present(self) -> bool:
@@ -155,8 +167,8 @@ class Table:
     def where(self, key: str | None = None) -> tuple[int, int]:
         loc = Locator(self.doc.text)
         if key is None:
-            return loc.table(self.name), 1
-        return loc.key(self.name, None, key)
+            return loc.table(self.name, self.index), 1
+        return loc.key(self.name, self.index, key)
 
     def error(self, key: str | None, message: str) -> InputError:
         """An InputError at ``key`` (or at the table's header when ``key`` is None); a key

@@ -159,7 +159,8 @@ def run(
         if as_json:
             click.echo(json.dumps(event))
         elif not quiet:
-            click.echo(describe_event(event))
+            robot = event.get("robot")  # one robot of a team: its name first
+            click.echo(f"{robot:<4}{describe_event(event)}" if robot else describe_event(event))
 
     parts = prepare(
         resolve_scenario(scenario),
@@ -197,6 +198,11 @@ def _run(
     from ddp.scenario.results import succeeded
 
     sc, run_dir = parts.scenario, parts.run_dir
+    if hasattr(parts, "team_loop") and (open_shell or shell_at):
+        raise click.UsageError(
+            "--shell and --shell-at take one robot: after the run, "
+            f"ddp shell {run_dir} --robot {parts.names[0]}"
+        )
     secs = sc.seconds if seconds is None else seconds
     dt_s = parts.world.dt_s
     sessions: list[ShellSession] = []
@@ -234,15 +240,24 @@ def _run(
         click.echo(json.dumps(meta))
     elif not quiet:
         s = meta["summary"]
-        console.print(
-            f"{result.status}: {result.time_s:.1f} s simulated, final region "
-            f"{s['final_region']}, recognized: {', '.join(s['recognized']) or 'nothing'}"
-        )
-        goal = s.get("goal_status")
-        if goal is not None:
+        team = "robots" in s
+        if team:
             console.print(
-                f"goal {', '.join(s.get('goal', []))}: {goal} ({s.get('goal_reason', '')})"
+                f"{result.status}: {result.time_s:.1f} s simulated, robot-robot contacts "
+                f"{s['robot_contacts']}"
             )
+        for name, one in s["robots"].items() if team else [("", s)]:
+            lead = f"{name}: " if team else f"{result.status}: {result.time_s:.1f} s simulated, "
+            console.print(
+                f"{lead}final region {one['final_region']}, recognized: "
+                f"{', '.join(one['recognized']) or 'nothing'}"
+            )
+            goal = one.get("goal_status")
+            if goal is not None:
+                console.print(
+                    f"{name + ': ' if team else ''}goal {', '.join(one.get('goal', []))}: "
+                    f"{goal} ({one.get('goal_reason', '')})"
+                )
         console.print(f"run directory: {run_dir}")
     if open_shell:
         session().run(paused=False)

@@ -20,7 +20,7 @@ DOMAIN = Domain(
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,6 +39,26 @@ class Section:
 
     edit_world: Callable[[Any, Any, Any], tuple[Any, Any]] | None = None
     hooks: Callable[[Any, Any], list[Any]] | None = None
+
+
+@dataclass(frozen=True)
+class TeamSystem:
+    """How a domain's robots cooperate through team variables (paper Sec. 2), for
+    scenarios with ``[[robots]]``.
+
+    ``exports``: the names each robot's behavior system exports (only it writes them;
+    the others read them as ``<robot>_<name>``); ``behaviors`` and ``perception``: the
+    inventory and sensor filters of a robot in a team (they read the received values);
+    ``member(setting, perception, name, robots)``: robot ``name``'s side of the link, a
+    :class:`ddp.runtime.team_loop.TeamMember` (what it exports each tick, how the
+    received values reach its behaviors); ``robots`` are all the team's names in the
+    scenario's order (e.g. who goes first where two claim the same thing at once).
+    """
+
+    exports: tuple[str, ...]
+    behaviors: Callable[..., list[Behavior]]
+    perception: Callable[..., Any]
+    member: Callable[[Setting, Any, str, Sequence[str]], Any]
 
 
 def _no_options(table: Table) -> None:
@@ -70,6 +90,8 @@ class Domain:
     apply_errands: Callable[[Any, list[str]], None] | None = None
     # sections that only make sense with the deliberation (left out without it)
     needs_deliberation: frozenset[str] = frozenset()
+    # several robots on one floor: the team variables of its behavior systems
+    team: TeamSystem | None = None
 
     def behavior_names(self) -> list[str]:
         return [b.name for b in self.behaviors()]

@@ -50,8 +50,12 @@ class Recorder:
         signals: Sequence[str],
         regions: Sequence[str],
         flush_every: int = 400,
+        robot: str | None = None,
     ) -> None:
+        """``robot`` names one robot of a team: its files are ``activations-<robot>.*``
+        and ``truth-<robot>.*``."""
         self.run_dir = Path(run_dir)
+        self.suffix = f"-{robot}" if robot else ""
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.signals = list(signals)
         self.regions = np.array(list(dict.fromkeys(["corridor", *regions])), dtype=object)
@@ -82,8 +86,8 @@ class Recorder:
                 ("est_theta", pa.float64()),
             ]
         )
-        self.act_path = self.run_dir / "activations.arrows"
-        self.truth_path = self.run_dir / "truth.arrows"
+        self.act_path = self.run_dir / f"activations{self.suffix}.arrows"
+        self.truth_path = self.run_dir / f"truth{self.suffix}.arrows"
         self._act_stream = _Stream(self.act_path, act_schema)
         self._truth_stream = _Stream(self.truth_path, truth_schema)
         self._act_schema = act_schema
@@ -172,7 +176,7 @@ class Recorder:
                 first = first or exc
         if to_parquet and first is None:
             for stream_path, name in ((self.act_path, "activations"), (self.truth_path, "truth")):
-                target = self.run_dir / f"{name}.parquet"
+                target = self.run_dir / f"{name}{self.suffix}.parquet"
                 partial = target.with_name(f".{target.name}.partial")
                 try:
                     pq.write_table(read_stream(stream_path), partial)

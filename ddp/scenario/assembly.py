@@ -213,6 +213,12 @@ def build(
     ``skip_sections`` leaves sections out, e.g. ``("deliberation", "faults")`` runs the
     behaviors with the deliberative part unplugged.
     """
+    if scenario.robots:
+        from ddp.scenario.team import build_team
+
+        return build_team(  # type: ignore[return-value]
+            scenario, seed, run_dir, noise, start, hooks, recognize, record, on_event, skip_sections
+        )
     skip = set(skip_sections)
     domain = scenario.domain
     sections = {
@@ -308,9 +314,11 @@ def _check_start(scenario: Scenario, arena: Any, start: str | None) -> None:
     raise scenario.table("arena").error("start", message)
 
 
-def _generate_problem(scenario: Scenario, arena: Any, start: str, run_dir: Path) -> None:
+def _generate_problem(
+    scenario: Scenario, arena: Any, start: str, run_dir: Path, file_name: str = "problem.pddl"
+) -> None:
     """A [deliberation] without a problem: the domain makes one from the floor plan
-    (written to the run directory as problem.pddl, so the run shows what it planned on)."""
+    (written to the run directory as ``file_name``, so the run shows what it planned on)."""
     table = scenario.table(DELIBERATION)
     if not table.present or "problem" in table.data:
         return
@@ -319,7 +327,7 @@ def _generate_problem(scenario: Scenario, arena: Any, start: str, run_dir: Path)
         raise table.error(None, "[deliberation] needs 'problem' (this domain makes none)")
     text = make(scenario, arena, start)  # bad input fails here, before anything is written
     run_dir.mkdir(parents=True, exist_ok=True)
-    path = (run_dir / "problem.pddl").resolve()
+    path = (run_dir / file_name).resolve()
     path.write_text(text, encoding="utf-8")
     scenario.override(DELIBERATION, "problem", str(path))
 
@@ -337,7 +345,11 @@ def deliberation_config(scenario: Scenario) -> DeliberationConfig:
 
 
 def _deliberation(
-    scenario: Scenario, loop: ClosedLoop, recognition: RecognitionHook | None, setting: Setting
+    scenario: Scenario,
+    loop: ClosedLoop,
+    recognition: RecognitionHook | None,
+    setting: Setting,
+    plan_file: str = "plan.jsonl",
 ) -> Deliberation:
     config = deliberation_config(scenario)
     make_localization = scenario.domain.localization
@@ -346,7 +358,7 @@ def _deliberation(
             None, f"domain '{scenario.domain.name}' has no localization to deliberate with"
         )
     run_dir = loop.state.run_dir
-    plan_log = EventLog(Path(run_dir) / "plan.jsonl" if run_dir is not None else None)
+    plan_log = EventLog(Path(run_dir) / plan_file if run_dir is not None else None)
     return Deliberation(
         config,
         make_localization(setting, config.localization),

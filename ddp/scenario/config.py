@@ -25,6 +25,26 @@ k1 = 2.0
 chronicles = ["inroom.chr"]               # paths relative to the folder
 ```
 
+Several robots on one floor: one ``[[robots]]`` entry each (a name, its start pose, and
+the domain's sections that differ per robot, e.g. the office's ``errand``), and the
+radio link of their team variables:
+
+```toml
+[[robots]]
+name = "r1"
+start = "south"
+errand = { deliver = ["letter1=roomb"] }
+
+[[robots]]
+name = "r2"
+start = "north"
+errand = { deliver = ["letter2=roome"] }
+
+[team]
+delay_s = 0.1   # a team variable reaches the others this much later
+loss = 0.05     # and each message is lost with this probability
+```
+
 ``[deliberation]`` is read by :mod:`ddp.executive.deliberation`; a domain may add sections
 of its own (the office: ``[faults]``). Every section is read by one loader,
 :func:`ddp.tomlfile.load_dataclass`, so unknown keys and wrong types are located errors.
@@ -34,6 +54,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -52,7 +73,18 @@ MOVED_MODULES = {
 # are what numpy and pymunk take
 MAX_SECONDS = 1e6
 MAX_SEED = 2**32 - 1
-CORE_SECTIONS = ("scenario", "arena", "robot", "behaviors", "recognition", "deliberation")
+CORE_SECTIONS = (
+    "scenario",
+    "arena",
+    "robot",
+    "behaviors",
+    "recognition",
+    "deliberation",
+    "robots",
+    "team",
+)
+ROBOT_NAME = re.compile(r"^[a-z][a-z0-9]{0,15}$")
+MAX_DELAY_S = 60.0
 
 
 @dataclass
@@ -88,6 +120,28 @@ class RecognitionSection:
 
 
 @dataclass
+class TeamSection:
+    delay_s: float = 0.1
+    loss: float = 0.0
+
+
+@dataclass(frozen=True)
+class RobotEntry:
+    """One ``[[robots]]`` entry: the robot's name, start pose and its own values of the
+    domain's sections (``{"errand": {"deliver": [...]}}``), with where it was written."""
+
+    name: str
+    start: str
+    sections: dict[str, dict[str, Any]]
+    table: Table
+
+    def source(self, key: str) -> str:
+        """``FILE:LINE:COL`` of one of the entry's keys (errors in its sections point there)."""
+        line, col = self.table.where(key)
+        return f"{self.table.doc.path}:{line}:{col}"
+
+
+@dataclass
 class Scenario:
     """A parsed scenario folder: the typed core sections, the domain, the raw document."""
 
@@ -103,6 +157,8 @@ class Scenario:
     behaviors: BehaviorsSection
     chronicles: list[Path]
     warnings: list[str] = field(default_factory=list)
+    robots: list[RobotEntry] = field(default_factory=list)  # several robots: [[robots]]
+    team: TeamSection = field(default_factory=TeamSection)
     overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
     override_sources: dict[str, dict[str, str]] = field(default_factory=dict)
 
@@ -250,6 +306,15 @@ def load_scenario(path: str | Path) -> Scenario:
         )
     if not 0 <= meta.seed <= MAX_SEED:
         raise meta_table.error("seed", f"'seed' must be an integer from 0 to {MAX_SEED}")
+    robots = _robots(doc, domain)
+    team_table = doc.table("team")
+    if team_table.present and not robots:
+        raise team_table.error(None, "[team] needs several robots ([[robots]] entries)")
+    team = load_dataclass(TeamSection, team_table)
+    if not 0.0 <= team.delay_s <= MAX_DELAY_S:
+        raise team_table.error("delay_s", f"'delay_s' must be from 0 to {MAX_DELAY_S:g} (s)")
+    if not 0.0 <= team.loss < 1.0:
+        raise team_table.error("loss", "'loss' must be a probability from 0 up to (not) 1")
     return Scenario(
         path=file,
         doc=doc,
@@ -263,4 +328,41 @@ def load_scenario(path: str | Path) -> Scenario:
         behaviors=behaviors,
         chronicles=chronicles,
         warnings=warnings,
+        robots=robots,
+        team=team,
     )
+
+
+def _robots(doc: TomlDoc, domain: Domain) -> list[RobotEntry]:
+    """The ``[[robots]]`` entries, checked: names, start poses, per-robot sections."""
+    entries = doc.tables("robots")
+    out: list[RobotEntry] = []
+    for table in entries:
+        for key, value in table.data.items():
+            if key in ("name", "start"):
+                if not isinstance(value, str):
+                    raise table.error(key, f"'{key}' must be a string")
+            elif key in domain.sections:
+                if not isinstance(value, dict):
+                    raise table.error(key, f"'{key}' must be a table of [{key}]'s keys")
+            else:
+                known = ", ".join(("name", "start", *sorted(domain.sections)))
+                raise table.error(key, f"unknown key '{key}' in [[robots]] (known: {known})")
+        name = table.data.get("name")
+        if name is None:
+            raise table.error(None, "a [[robots]] entry needs 'name'")
+        if not ROBOT_NAME.match(name):
+            raise table.error(
+                "name", f"robot name {name!r}: a lowercase letter, then up to 15 letters or digits"
+            )
+        if any(r.name == name for r in out):
+            raise table.error("name", f"two robots named '{name}'")
+        sections = {k: dict(v) for k, v in table.data.items() if k in domain.sections}
+        out.append(RobotEntry(name, table.data.get("start", "default"), sections, table))
+    if len(out) == 1:
+        raise entries[0].error(None, "one [[robots]] entry: a single robot needs none")
+    starts = [r.start for r in out]
+    for r in out:
+        if starts.count(r.start) > 1:
+            raise r.table.error("start", f"two robots start at '{r.start}'")
+    return out

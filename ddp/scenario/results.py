@@ -178,7 +178,12 @@ def _table(run_dir: Path, name: str) -> Any:
 
 def succeeded(summary: dict[str, Any]) -> bool:
     """A run's outcome by its run.json summary: the goal (if any) reached, and nothing
-    claimed that ground truth says did not happen (a hook's ``false_claims``)."""
+    claimed that ground truth says did not happen (a hook's ``false_claims``); with
+    several robots, every robot's and no contact between them."""
+    if "robots" in summary:
+        return summary.get("robot_contacts", 0) == 0 and all(
+            succeeded(s) for s in summary["robots"].values()
+        )
     if summary.get("false_claims"):
         return False
     return summary.get("goal_status") in (None, GoalStatus.REACHED)
@@ -187,6 +192,13 @@ def succeeded(summary: dict[str, Any]) -> bool:
 def write_run_json(parts: Parts, result: LoopResult) -> dict:
     """Write ``run.json``: the loop's outcome, recognitions, final region, and what each
     hook reports (``summary(state)``, ``run_meta(state)``: e.g. the goal's status)."""
+    meta = run_meta(parts, result)
+    write_json_atomic(parts.run_dir / "run.json", meta)
+    return meta
+
+
+def run_meta(parts: Parts, result: LoopResult) -> dict:
+    """What ``run.json`` says of one robot's loop (see :func:`write_run_json`)."""
     state = parts.loop.state
     facts = state.events.events
     summary: dict[str, Any] = {
@@ -209,7 +221,6 @@ def write_run_json(parts: Parts, result: LoopResult) -> dict:
             summary.update(hook.summary(state))
         if hasattr(hook, "run_meta"):
             meta.update(hook.run_meta(state))
-    write_json_atomic(parts.run_dir / "run.json", meta)
     return meta
 
 

@@ -92,6 +92,33 @@ def plot_trajectory(arena: Arena, truth: Any, path: str | Path, title: str = "")
     return out
 
 
+def plot_team_trajectories(
+    arena: Arena, truths: dict[str, Any], path: str | Path, title: str = ""
+) -> Path:
+    """Arena with every robot's true path (one colour each, its name at the start, a dot
+    at the end); contacts in red."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 7))
+    draw_arena(ax, arena)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (name, truth) in enumerate(truths.items()):
+        colour = colours[k % len(colours)]
+        x, y = truth["x"].to_numpy(), truth["y"].to_numpy()
+        ax.plot(x, y, color=colour, linewidth=1.5, label=name)
+        if len(x):
+            ax.annotate(name, (x[0], y[0]), color=colour, fontsize=8, fontweight="bold")
+            ax.plot(x[-1], y[-1], "o", color=colour)
+        contact = truth["contact"].to_numpy()
+        if contact.any():
+            ax.plot(x[contact], y[contact], ".", color="red", markersize=3)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(title or arena.name)
+    out = Path(path)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
 def animate(
     arena: Arena,
     truth: Any,

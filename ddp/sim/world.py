@@ -1,15 +1,28 @@
-"""The pymunk world: static arena, the robot body, sensing, dead reckoning and ground truth.
+"""The pymunk world: static arena, the robots' bodies, sensing, dead reckoning and ground truth.
 
 ``World.step(command)`` advances one tick of ``dt_s`` (1/40 s): the (v, ω) command is
 rate-limited, applied to the body's velocity, and pymunk resolves contacts, so walls
 really stop the robot. ``sense()`` returns the readings of the laser, the four infrared
 side sensors and the four bumpers; ``truth()`` is the ground truth of the tick.
+
+Several robots share one world (``add_robot``): each is a :class:`SimRobot` with its own
+sensors, odometry errors and noise, and ``step_all`` advances them together. A robot's
+laser, infrared sensors and bumpers see the others; ``robot_contacts`` counts the ticks
+on which two robots touch, by ground truth.
+
+```python
+world = World(arena, seed=0, start="west")
+east = world.add_robot("r2", start="east")
+world.robots[0].sense(), east.sense()
+world.step_all([Command(0.3, 0.0), Command(0.0, 0.5)])
+```
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 import pymunk
@@ -54,11 +67,17 @@ def wrap_angle(a: float) -> float:
 
 
 class World:
-    """A robot in an arena. Deterministic for a given seed."""
+    """Robots in an arena. Deterministic for a given seed.
+
+    The first robot is built with the world; its interface is the world's own
+    (``sense``, ``step``, ``truth``, ``odometry``, ``pose_world``, ``body``), so a
+    single-robot loop needs no more. ``add_robot`` adds more.
+    """
 
     VISIBLE_EVERY = 4  # laser scans between updates of the set of edges rays can hit
     NOISE_BLOCK = 200  # range noise is drawn for this many ticks at once
-    ROBOT_CATEGORY = 0b1  # pymunk collision category of the robot (sensors ignore it)
+    ROBOT_CATEGORY = 0b1  # pymunk collision category of the first robot (its sensors ignore it)
+    MAX_ROBOTS = 16
 
     def __init__(
         self,
@@ -69,62 +88,25 @@ class World:
         start: Start | str = "default",
         dt_s: float = DT_S,
         substeps: int = 1,
+        name: str = "robot",
     ) -> None:
         self.arena = arena
         self.spec = robot or RobotSpec()
         self.noise = noise if noise is not None else Noise()
         self.dt_s = dt_s
         self.substeps = substeps
+        self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.tick = 0
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.space.collision_slop = 0.002  # metres; pymunk's default (0.1) suits pixels
         self._build_static()
-        self.start = start if isinstance(start, Start) else arena.start(start)
-        self._build_robot(self.start)
-        self._v = 0.0
-        self._w = 0.0
-        # dead reckoning: systematic errors drawn once, white noise per tick
-        n = self.noise
-        self._odom_scale = 1.0 + self.rng.normal(0.0, n.odom_dist_frac)
-        self._odom_turn_scale = 1.0 + self.rng.normal(0.0, n.odom_turn_frac)
-        self._odom_drift = self.rng.normal(0.0, n.odom_turn_rad_per_m)
-        self._odom = [self.start.x, self.start.y, self.start.heading_rad]
-        self._last = (self.body.position.x, self.body.position.y, self.body.angle)
-        self._bumpers = (False, False, False, False)
-        self._contact = False
-        self._laser_angles = self.spec.laser_angles()
-        nl = len(self._laser_angles)
-        self._ray_range = np.full(nl, self.spec.laser_range_m)
-        self._mounts = np.vstack([np.full(nl, self.spec.laser_x_m), np.zeros(nl)])  # body frame
-        self._dirs = np.vstack([np.cos(self._laser_angles), np.sin(self._laser_angles)])
-        self._n_rays = nl
-        self._mount_reach = self.spec.laser_x_m
-        mx, my, ma = self.spec.ir_mounts()
-        self._ir = [
-            (
-                float(x),
-                float(y),
-                math.cos(t) * self.spec.ir_range_m,
-                math.sin(t) * self.spec.ir_range_m,
-            )
-            for x, y, t in zip(mx, my, ma, strict=True)
-        ]
-        self._ir_filter = pymunk.ShapeFilter(
-            mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.ROBOT_CATEGORY
-        )
-        self._visible = None
-        self._visible_tick = 0
-        self._laser = np.full(nl, self.spec.laser_range_m)
-        self._laser_tick = -1
-        self._laser_every = max(1, round(1.0 / (self.spec.laser_hz * dt_s)))
-        self._ir_every = max(1, round(1.0 / (self.spec.ir_hz * dt_s)))
-        self._ir_tick = -1
-        self._ir_ranges = np.full(4, self.spec.ir_range_m)
-        n = self.noise
-        self._noise_block: np.ndarray | None = None
-        self._ir_noise: np.ndarray | None = None
+        self.robots: list[SimRobot] = []
+        self.robot_contacts = 0  # ticks on which two robots touch (ground truth)
+        self.first = SimRobot(self, name, self.spec, self.noise, start, self.rng, 0)
+        self.robots.append(self.first)
+        self.start = self.first.start
 
     # -- construction ------------------------------------------------------------------
     def _build_static(self) -> None:
@@ -156,29 +138,32 @@ class World:
             self.arena, [w for w in walls if w not in self.arena.walls]
         )
 
-    def _build_robot(self, start: Start) -> None:
-        spec = self.spec
-        hl, hw = spec.length_m / 2, spec.width_m / 2
-        verts = [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
-        moment = pymunk.moment_for_poly(spec.mass_kg, verts)
-        self.body = pymunk.Body(spec.mass_kg, moment)
-        self.body.position = (start.x, start.y)
-        self.body.angle = start.heading_rad
-        self.shape = pymunk.Poly(self.body, verts)
-        self.shape.filter = pymunk.ShapeFilter(categories=self.ROBOT_CATEGORY)
-        self.shape.friction = 0.3
-        self.shape.elasticity = 0.0
-        self.space.add(self.body, self.shape)
-        hits = self.space.shape_query(self.shape)
-        if hits:
-            where = self.arena.path if self.arena.path is not None else None
-            raise InputError(
-                where,
-                f"start pose '{start.name}' at ({start.x:.2f}, {start.y:.2f}) puts the robot "
-                "inside a wall or obstacle",
-                start.line,
-                1,
-            )
+    def add_robot(
+        self,
+        name: str,
+        start: Start | str = "default",
+        noise: Noise | None = None,
+        spec: RobotSpec | None = None,
+    ) -> SimRobot:
+        """Another robot in this world, with its own noise stream (seeded by the world's
+        seed and its index) and odometry errors."""
+        if len(self.robots) >= self.MAX_ROBOTS:
+            raise ValueError(f"at most {self.MAX_ROBOTS} robots in one world")
+        if any(r.name == name for r in self.robots):
+            raise ValueError(f"two robots named '{name}'")
+        index = len(self.robots)
+        rng = np.random.default_rng([self.seed, index])
+        robot = SimRobot(
+            self,
+            name,
+            spec or self.spec,
+            noise if noise is not None else self.noise,
+            start,
+            rng,
+            index,
+        )
+        self.robots.append(robot)
+        return robot
 
     def close(self) -> None:
         """Empty the pymunk space now. pymunk frees a space through Python callbacks; if
@@ -189,7 +174,7 @@ class World:
             space.remove(*space.shapes, *space.bodies)
         from pymunk._chipmunk import ffi
 
-        for obj in (self.body, space.static_body, space):
+        for obj in (*(r.body for r in self.robots), space.static_body, space):
             handle = getattr(obj, "_body", None) or getattr(obj, "_space", None)
             if handle is not None:
                 try:
@@ -199,7 +184,182 @@ class World:
 
     # -- stepping ----------------------------------------------------------------------
     def step(self, command: Command) -> None:
-        """Apply a rate-limited (v, ω) command for one tick and advance the physics."""
+        """Apply a rate-limited (v, ω) command for one tick and advance the physics (the
+        only robot; with several, ``step_all``)."""
+        if len(self.robots) != 1:
+            raise RuntimeError("this world has several robots: step them with step_all")
+        robot = self.first
+        robot.set_command(command)
+        sub = self.dt_s / self.substeps
+        body = robot.body
+        for _ in range(self.substeps):
+            a = body.angle
+            body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
+            body.angular_velocity = robot._w
+            self.space.step(sub)
+        self.tick += 1
+        robot.after_step()
+
+    def step_all(self, commands: Sequence[Command | None]) -> None:
+        """One tick for every robot: ``commands[i]`` for ``robots[i]`` (None: stand still)."""
+        robots = self.robots
+        for robot, command in zip(robots, commands, strict=True):
+            robot.set_command(command if command is not None else Command(0.0, 0.0))
+        sub = self.dt_s / self.substeps
+        for _ in range(self.substeps):
+            for robot in robots:
+                body = robot.body
+                a = body.angle
+                body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
+                body.angular_velocity = robot._w
+            self.space.step(sub)
+        self.tick += 1
+        touching = False
+        for robot in robots:
+            robot.after_step()
+            touching = touching or robot.robot_contact
+        if touching:
+            self.robot_contacts += 1
+
+    # -- the first robot's interface ---------------------------------------------------
+    def sense(self) -> Readings:
+        return self.first.sense()
+
+    def truth(self) -> Truth:
+        return self.first.truth()
+
+    def odometry(self) -> Pose:
+        return self.first.odometry()
+
+    def pose_world(self) -> Pose:
+        return self.first.pose_world()
+
+    @property
+    def body(self) -> pymunk.Body:
+        return self.first.body
+
+    @property
+    def shape(self) -> pymunk.Poly:
+        return self.first.shape
+
+    def __getattr__(self, name: str) -> Any:
+        # the first robot's sensor layout (``_mounts``, ``_dirs``, ``_ray_range``, ...),
+        # for benchmarks and tests that look inside
+        if name.startswith("_") and not name.startswith("__") and "first" in self.__dict__:
+            return getattr(self.__dict__["first"], name)
+        raise AttributeError(name)
+
+    @property
+    def time_s(self) -> float:
+        return self.tick * self.dt_s
+
+
+class SimRobot:
+    """One robot of a :class:`World`: body, drive, sensors and dead reckoning.
+
+    It offers what a closed loop needs of a world (``sense``, ``truth``, ``odometry``,
+    ``dt_s``, ``close``), so each robot of a team runs its own loop.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        name: str,
+        spec: RobotSpec,
+        noise: Noise,
+        start: Start | str,
+        rng: np.random.Generator,
+        index: int,
+    ) -> None:
+        self.world = world
+        self.name = name
+        self.spec = spec
+        self.noise = noise
+        self.rng = rng
+        self.index = index
+        self.arena = world.arena
+        self.dt_s = world.dt_s
+        self.caster = world.caster
+        self.space = world.space
+        self.category = 1 << index
+        self.start = start if isinstance(start, Start) else world.arena.start(start)
+        self._build_robot(self.start)
+        self._v = 0.0
+        self._w = 0.0
+        # dead reckoning: systematic errors drawn once, white noise per tick
+        n = self.noise
+        self._odom_scale = 1.0 + self.rng.normal(0.0, n.odom_dist_frac)
+        self._odom_turn_scale = 1.0 + self.rng.normal(0.0, n.odom_turn_frac)
+        self._odom_drift = self.rng.normal(0.0, n.odom_turn_rad_per_m)
+        self._odom = [self.start.x, self.start.y, self.start.heading_rad]
+        self._last = (self.body.position.x, self.body.position.y, self.body.angle)
+        self._bumpers = (False, False, False, False)
+        self._contact = False
+        self.robot_contact = False  # touching another robot this tick
+        self._laser_angles = self.spec.laser_angles()
+        nl = len(self._laser_angles)
+        self._ray_range = np.full(nl, self.spec.laser_range_m)
+        self._mounts = np.vstack([np.full(nl, self.spec.laser_x_m), np.zeros(nl)])  # body frame
+        self._dirs = np.vstack([np.cos(self._laser_angles), np.sin(self._laser_angles)])
+        self._n_rays = nl
+        self._mount_reach = self.spec.laser_x_m
+        mx, my, ma = self.spec.ir_mounts()
+        self._ir = [
+            (
+                float(x),
+                float(y),
+                math.cos(t) * self.spec.ir_range_m,
+                math.sin(t) * self.spec.ir_range_m,
+            )
+            for x, y, t in zip(mx, my, ma, strict=True)
+        ]
+        self._ir_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.category)
+        self._visible = None
+        self._visible_tick = 0
+        self._laser = np.full(nl, self.spec.laser_range_m)
+        self._laser_tick = -1
+        self._laser_every = max(1, round(1.0 / (self.spec.laser_hz * self.dt_s)))
+        self._ir_every = max(1, round(1.0 / (self.spec.ir_hz * self.dt_s)))
+        self._ir_tick = -1
+        self._ir_ranges = np.full(4, self.spec.ir_range_m)
+        self._noise_block: np.ndarray | None = None
+
+    def _build_robot(self, start: Start) -> None:
+        spec = self.spec
+        hl, hw = spec.length_m / 2, spec.width_m / 2
+        verts = [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
+        self._corners = np.array(verts + [verts[0]], dtype=float)  # body frame, closed
+        moment = pymunk.moment_for_poly(spec.mass_kg, verts)
+        self.body = pymunk.Body(spec.mass_kg, moment)
+        self.body.position = (start.x, start.y)
+        self.body.angle = start.heading_rad
+        self.shape = pymunk.Poly(self.body, verts)
+        self.shape.filter = pymunk.ShapeFilter(categories=self.category)
+        self.shape.friction = 0.3
+        self.shape.elasticity = 0.0
+        space = self.world.space
+        space.add(self.body, self.shape)
+        hits = space.shape_query(self.shape)
+        if hits:
+            others = [r.name for r in self.world.robots if any(h.shape is r.shape for h in hits)]
+            what = f"robot '{others[0]}'" if others else "a wall or obstacle"
+            where = self.arena.path if self.arena.path is not None else None
+            space.remove(self.body, self.shape)
+            raise InputError(
+                where,
+                f"start pose '{start.name}' at ({start.x:.2f}, {start.y:.2f}) puts the robot "
+                f"inside {what}",
+                start.line,
+                1,
+            )
+
+    def close(self) -> None:
+        """Close the world (see :meth:`World.close`)."""
+        self.world.close()
+
+    # -- stepping ----------------------------------------------------------------------
+    def set_command(self, command: Command) -> None:
+        """The rate-limited (v, ω) of the coming tick."""
         spec = self.spec
         dt = self.dt_s
         v_goal = min(max(command.v_m_s, -spec.max_speed_m_s), spec.max_speed_m_s)
@@ -208,21 +368,21 @@ class World:
         dw = spec.max_turn_accel_rad_s2 * dt
         self._v += min(max(v_goal - self._v, -dv), dv)
         self._w += min(max(w_goal - self._w, -dw), dw)
-        body = self.body
-        sub = dt / self.substeps
-        for _ in range(self.substeps):
-            a = body.angle
-            body.velocity = (self._v * math.cos(a), self._v * math.sin(a))
-            body.angular_velocity = self._w
-            self.space.step(sub)
-        self.tick += 1
+
+    def step(self, command: Command) -> None:
+        """One tick of the world, which must have this robot alone (a closed loop)."""
+        self.world.step(command)
+
+    def after_step(self) -> None:
         self._update_contacts()
         self._update_odometry()
 
     def _update_contacts(self) -> None:
         bumps = [False, False, False, False]
-        found = [False]
+        found = [False, False]
         body = self.body
+        robots = self.world.robots
+        others = [r.shape for r in robots if r is not self] if len(robots) > 1 else ()
 
         def visit(arbiter: pymunk.Arbiter) -> None:
             for cp in arbiter.contact_point_set.points:
@@ -231,10 +391,13 @@ class World:
                 front = local.x >= 0
                 left = local.y >= 0
                 bumps[(0 if front else 2) + (0 if left else 1)] = True
+            if others and any(s in others for s in arbiter.shapes):
+                found[1] = True
 
         body.each_arbiter(visit)
         self._bumpers = (bumps[0], bumps[1], bumps[2], bumps[3])
         self._contact = found[0]
+        self.robot_contact = found[1]
         if found[0]:
             self._v = min(self._v, 0.0) if bumps[0] or bumps[1] else self._v
 
@@ -263,19 +426,20 @@ class World:
         x, y, a = body.position.x, body.position.y, body.angle
         c, s = math.cos(a), math.sin(a)
         n = self.noise
-        k = self.tick % self.NOISE_BLOCK
+        tick = self.world.tick
+        k = tick % World.NOISE_BLOCK
         if k == 0 or self._noise_block is None:
-            self._noise_block = self.rng.normal(0.0, 1.0, (self.NOISE_BLOCK, self._n_rays + 4))
-        fresh = self.tick - self._laser_tick >= self._laser_every or self._laser_tick < 0
+            self._noise_block = self.rng.normal(0.0, 1.0, (World.NOISE_BLOCK, self._n_rays + 4))
+        fresh = tick - self._laser_tick >= self._laser_every or self._laser_tick < 0
         if fresh:
             self._scan(x, y, c, s)
             if n.laser_m:
                 self._laser += n.laser_m * self._noise_block[k, :-4]
                 np.clip(self._laser, 0.0, self.spec.laser_range_m, out=self._laser)
-            self._laser_tick = self.tick
-        if self.tick - self._ir_tick >= self._ir_every or self._ir_tick < 0:
+            self._laser_tick = tick
+        if tick - self._ir_tick >= self._ir_every or self._ir_tick < 0:
             self._ir_ranges = self._infrared(x, y, c, s, k)
-            self._ir_tick = self.tick
+            self._ir_tick = tick
         return Readings(
             self._laser,
             self._ir_ranges,
@@ -308,13 +472,37 @@ class World:
         origins[1] += y
         if (
             self._visible is None
-            or self.tick - self._visible_tick >= self.VISIBLE_EVERY * self._laser_every
+            or self.world.tick - self._visible_tick >= World.VISIBLE_EVERY * self._laser_every
         ):
             self._visible = self.caster.visible(
                 x, y, self.spec.laser_range_m, margin_m=self._mount_reach + 0.15
             )
-            self._visible_tick = self.tick
-        self._laser = self.caster.cast(origins, rot @ self._dirs, self._ray_range, self._visible)
+            self._visible_tick = self.world.tick
+        dirs = rot @ self._dirs
+        self._laser = self.caster.cast(origins, dirs, self._ray_range, self._visible)
+        if len(self.world.robots) > 1:
+            self._see_robots(x, y, origins, dirs)
+
+    def _see_robots(self, x: float, y: float, origins: np.ndarray, dirs: np.ndarray) -> None:
+        """The other robots' bodies within the laser's reach shorten its beams."""
+        reach = self.spec.laser_range_m + self.spec.length_m
+        boxes = [
+            r.outline_world()
+            for r in self.world.robots
+            if r is not self and math.hypot(r.body.position.x - x, r.body.position.y - y) < reach
+        ]
+        if not boxes:
+            return
+        edges = np.vstack([np.hstack([b[:-1], b[1:]]) for b in boxes])
+        others = RayCaster(edges, np.zeros((0, 3)))
+        np.minimum(self._laser, others.cast(origins, dirs, self._ray_range), out=self._laser)
+
+    def outline_world(self) -> np.ndarray:
+        """The body's rectangle in the world frame, as a closed polyline (5 x 2)."""
+        p, a = self.body.position, self.body.angle
+        c, s = math.cos(a), math.sin(a)
+        rot = np.array([[c, s], [-s, c]])
+        return self._corners @ rot + (p.x, p.y)
 
     def truth(self) -> Truth:
         p = self.body.position
@@ -331,4 +519,8 @@ class World:
 
     @property
     def time_s(self) -> float:
-        return self.tick * self.dt_s
+        return self.world.time_s
+
+    @property
+    def tick(self) -> int:
+        return self.world.tick

@@ -9,6 +9,7 @@ from ddp.domains.office.behaviors import office_behaviors
 from ddp.domains.office.localization import Door, OfficeLocalization
 from ddp.domains.office.mcl import LikelihoodField, MonteCarloLocalizer
 from ddp.domains.office.percepts import OfficePerception
+from ddp.domains.office.team import TEAM
 from ddp.executive.domain import Domain, Section
 from ddp.executive.localization import Setting
 from ddp.tomlfile import Table, load_dataclass
@@ -121,4 +122,5 @@ DOMAIN = Domain(
     generate_problem=errand.generate_problem,
     apply_errands=errand.apply_errands,
     needs_deliberation=frozenset({"faults", "errand"}),
+    team=TEAM,
 )

@@ -59,7 +59,8 @@ def _pt(x: float, y: float) -> str:
 
 
 def floor_toml(spec: FloorSpec) -> str:
-    """The arena TOML of ``spec`` (walls, doors, rooms, the corridor, pillars, a start)."""
+    """The arena TOML of ``spec`` (walls, doors, rooms, the corridor, pillars, and two
+    starts: ``default`` at the south end facing north, ``north`` at the other end)."""
     if spec.left < 0 or spec.right < 0 or spec.left + spec.right == 0:
         raise ValueError("a floor needs at least one room")
     if not 1.6 <= spec.corridor_m <= 4.0:
@@ -144,6 +145,9 @@ def floor_toml(spec: FloorSpec) -> str:
         out += ["[[obstacles]]", f'name = "pillar{j + 1}"', f"center = {_pt(x, y)}"]
         out += ["radius = 0.12", ""]
     out += ["[[starts]]", 'name = "default"', f"at = {_pt(0.75, 0.6)}", "heading_deg = 90", ""]
+    # the far end, facing back: a second robot's start
+    out += ["[[starts]]", 'name = "north"', f"at = {_pt(w - 0.75, length - 0.6)}"]
+    out += ["heading_deg = -90", ""]
     return "\n".join(out)
 
 

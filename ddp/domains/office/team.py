@@ -1,0 +1,184 @@
+"""Office robots in a team: a robot about to go through a door claims it, the others yield.
+
+Team variables each robot exports (paper Sec. 2; written only by it, read by the others
+after the link's delay, or not at all when a message is lost):
+
+- ``DoorClaim``: 1 while the robot is about to pass or passing a door (TurnToDoor or
+  GoThruDoor clearly active within ``claim_m`` of a door of the floor plan, or standing
+  in a doorway), else 0;
+- ``DoorX``, ``DoorY``: that door's centre (world frame, m; 0 without a claim).
+
+A robot reads the others' claims through one percept, ``door_busy``: 1 while another
+robot claims a door within ``yield_m`` of its own pose estimate, unless it claims the same
+door itself and ranks first (the earlier robot in ``[[robots]]``: two claims at the same
+tick cannot both wait). The HLB :class:`Yield` follows ``door_busy`` and, while active,
+switches off the behaviors that drive (the door approach, wall following, wandering) and
+TimeOut (waiting is not being stuck); the mixer's stop target then holds the robot, and
+AvoidColl still keeps it clear of whatever comes. The wait shows in the activations as
+``Yield``, like TimeOut's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from ddp.domains.office.behaviors import INVENTORY, AvoidColl, CloseToDoor, InCorridor
+from ddp.domains.office.percepts import OfficePerception, OfficePercepts
+from ddp.executive.domain import TeamSystem
+from ddp.executive.localization import Setting
+from ddp.runtime.behavior import Behavior, HighLevelBehavior
+
+EXPORTS = ("DoorClaim", "DoorX", "DoorY")
+K_YIELD = 30.0  # 1/s: well above any operator's influence, like TimeOut's
+
+
+class TeamPercepts(OfficePercepts):
+    """The office percepts and ``door_busy`` (another robot claims a door near this one)."""
+
+    __slots__ = ("door_busy",)
+
+
+class TeamPerception(OfficePerception):
+    """The office sensor filters, and ``door_busy`` from the team variables (set by
+    :class:`DoorCourtesy` before each engine step). While the robot yields it is not
+    stuck: its progress windows start again when the wait ends."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        p = TeamPercepts()
+        for name in OfficePercepts.__slots__:
+            setattr(p, name, getattr(self.p, name))
+        p.door_busy = 0.0
+        self.p = p
+        self.door_busy = 0.0
+        self._waited = 0
+
+    def update(self, r: Any) -> OfficePercepts:
+        p = super().update(r)
+        p.door_busy = self.door_busy  # type: ignore[attr-defined]
+        if self.door_busy:
+            self._waited = round(self.params.stuck_window_s / self.dt_s)
+        if self._waited:
+            self._waited -= 1
+            p.stuck = 0.0
+        return p
+
+
+class Yield(HighLevelBehavior):
+    """Active while another robot claims a door near this one: wait until it is free."""
+
+    timescale = 1.0  # as fast as an LLB: stop before the door, not in it
+    k_on = 8.0
+    k_off = 3.0
+
+    def on_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_on * p.door_busy
+
+    def off_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_off * (1.0 - p.door_busy)
+
+
+def yielding(cls: type[Behavior]) -> type[Behavior]:
+    """``cls`` switched off while Yield is active (its name stays, so the influence
+    matrix and the chronicles still name it)."""
+
+    def on_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
+        return cls.on_force(self, p, a) * (1.0 - a["Yield"])
+
+    def off_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
+        return cls.off_force(self, p, a) + K_YIELD * a["Yield"]
+
+    return type(
+        cls.__name__,
+        (cls,),
+        {
+            "reads": (*cls.reads, "Yield"),
+            "on_force": on_force,
+            "off_force": off_force,
+            "__doc__": f"{cls.__doc__ or cls.__name__} Yields (see ddp.domains.office.team).",
+        },
+    )
+
+
+NOT_YIELDING = (InCorridor, CloseToDoor, AvoidColl)  # perception and safety go on
+
+
+def team_behaviors(**params: dict[str, float]) -> list[Behavior]:
+    """The office inventory with Yield; ``params`` maps a name to overrides."""
+    classes = [c if c in NOT_YIELDING else yielding(c) for c in INVENTORY]
+    return [c(**params.get(c.__name__, {})) for c in (*classes, Yield)]
+
+
+class DoorCourtesy:
+    """One robot's side of the door claims (a :class:`ddp.runtime.team_loop.TeamMember`)."""
+
+    claim_m = 1.5  # a door this near, with the door approach active: claimed
+    doorway_m = 0.6  # this near a door's centre: in the doorway, claimed
+    yield_m = 2.6  # another robot's claimed door this near: wait
+
+    def __init__(
+        self, setting: Setting, perception: TeamPerception, name: str, robots: Sequence[str]
+    ) -> None:
+        self.doors = [d.center_world for d in setting.floor_plan.doors]
+        self.perception = perception
+        self.name = name
+        self.rank = list(robots).index(name)
+        self.ranks = {r: k for k, r in enumerate(robots) if r != name}  # the others'
+        self.claim: tuple[float, float] | None = None
+        self._index: dict[str, int] | None = None
+
+    def _pose(self, state: Any) -> tuple[float, float]:
+        est = state.pose_estimate
+        if est is not None:
+            return float(est[0]), float(est[1])
+        odom = state.odometry_pose
+        return odom.x, odom.y
+
+    def exports(self, state: Any) -> dict[str, float]:
+        if self._index is None:
+            self._index = {n: i for i, n in enumerate(state.engine.behavior_names)}
+        act, i = state.engine.activations, self._index
+        x, y = self._pose(state)
+        near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2, default=None)
+        self.claim = None
+        if near is not None and act[i["Yield"]] < 0.5:
+            dist = math.hypot(near[0] - x, near[1] - y)
+            passing = max(act[i["TurnToDoor"]], act[i["GoThruDoor"]]) > 0.5
+            if dist < self.doorway_m or (passing and dist < self.claim_m):
+                self.claim = near
+        if self.claim is None:
+            return {"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0}
+        return {"DoorClaim": 1.0, "DoorX": self.claim[0], "DoorY": self.claim[1]}
+
+    def receive(self, values: Mapping[str, float], state: Any) -> None:
+        x, y = self._pose(state)
+        busy = 0.0
+        for other, rank in self.ranks.items():
+            if values.get(f"{other}_DoorClaim", 0.0) < 0.5:
+                continue
+            dx, dy = values[f"{other}_DoorX"], values[f"{other}_DoorY"]
+            if math.hypot(dx - x, dy - y) >= self.yield_m:
+                continue
+            mine = self.claim
+            same = mine is not None and math.hypot(mine[0] - dx, mine[1] - dy) < 0.1
+            if same and self.rank < rank:
+                continue  # the same door at once: the first robot goes
+            busy = 1.0
+        self.perception.door_busy = busy
+
+
+def member(setting: Setting, perception: Any, name: str, robots: Sequence[str]) -> DoorCourtesy:
+    """``name``'s side of the door claims among ``robots`` (in rank order)."""
+    if not isinstance(perception, TeamPerception):
+        raise TypeError("office robots in a team need TeamPerception (door_busy)")
+    return DoorCourtesy(setting, perception, name, robots)
+
+
+TEAM = TeamSystem(
+    exports=EXPORTS,
+    behaviors=team_behaviors,
+    perception=TeamPerception,
+    member=member,
+)

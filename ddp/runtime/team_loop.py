@@ -1,0 +1,221 @@
+"""Several robots in one world: one closed loop per robot, stepped together, and the team
+variables between them (paper Sec. 2).
+
+Each tick, in order: every robot receives what has reached it of the others' team
+variables (``member.receive``) → senses → steps its engine; the world steps all robots
+at once (pymunk resolves their contacts with the walls and with each other); then per
+robot: ground truth → its hooks (recognizer, localization, executor, ...) → its exports
+(``member.exports``, published on the link) → its record (activations, own exports,
+received values; truth). A robot whose hooks ask to stop (its errand done, or given up)
+stands still from then on, still recorded; the run ends when every robot has stopped or
+the time is up.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from ddp.runtime.loop import (
+    INTERRUPTED,
+    ClosedLoop,
+    LoopResult,
+    LoopState,
+    RunStatus,
+    graceful_interrupts,
+)
+from ddp.runtime.team import TeamLink
+from ddp.sim.world import World
+
+__all__ = ["Member", "TeamLoop", "TeamMember", "TeamResult"]
+
+
+class TeamMember(Protocol):
+    """A robot's side of the team variables (a domain supplies it)."""
+
+    def exports(self, state: LoopState) -> Mapping[str, float]:
+        """This tick's values of the names the robot's behavior system exports."""
+        ...
+
+    def receive(self, values: Mapping[str, float], state: LoopState) -> None:
+        """The others' values as they reached this robot (``<robot>_<name>``), before
+        its engine steps: hand them to its behaviors (e.g. as percepts)."""
+        ...
+
+
+@dataclass
+class Member:
+    """One robot of the team: its name, its closed loop (world view, engine, recorder,
+    hooks, events) and its side of the team variables."""
+
+    name: str
+    loop: ClosedLoop
+    team: TeamMember | None = None
+    finished: bool = False
+    result: LoopResult | None = None
+    exported: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class TeamResult:
+    """How a team run ended: overall and per robot, and the robots' contacts."""
+
+    ticks: int
+    time_s: float
+    status: RunStatus
+    stop_reason: str | None
+    robots: dict[str, LoopResult]
+    robot_contacts: int  # ticks on which two robots touched (ground truth)
+
+
+class TeamLoop:
+    """Runs the members' loops in one world (see the module docstring)."""
+
+    def __init__(self, world: World, members: Sequence[Member], link: TeamLink | None) -> None:
+        if len(members) != len(world.robots):
+            raise ValueError("one member per robot of the world")
+        self.world = world
+        self.members = list(members)
+        self.link = link
+
+    def record_names(self, member: Member) -> list[str]:
+        """The columns a member records after its activations: own exports, received."""
+        if self.link is None:
+            return []
+        return [*self.link.exports[member.name], *self.link.received_names(member.name)]
+
+    def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> TeamResult:
+        """Run for ``seconds`` of simulated time or until every robot has stopped.
+
+        Ctrl-C ends the run cleanly (``RunStatus.INTERRUPTED``); any other error closes
+        the world and propagates, after every robot's hooks and recorder are finished.
+        """
+        first = self.members[0].loop.state
+        with graceful_interrupts(first):
+            try:
+                return self._run(seconds, progress, first)
+            except BaseException:
+                self.world.close()
+                raise
+
+    def _run(
+        self, seconds: float, progress: Callable[[int, int], None] | None, first: LoopState
+    ) -> TeamResult:
+        world, link, members = self.world, self.link, self.members
+        n = round(seconds / world.dt_s)
+        robots = world.robots
+        status = RunStatus.COMPLETED
+        tick = 0
+        try:
+            for m, robot in zip(members, robots, strict=True):
+                st = m.loop.state
+                st.truth = robot.truth()
+                self._record(m, robot, 0.0)
+                for hook in m.loop.hooks:
+                    start = getattr(hook, "on_start", None)
+                    if start is not None:
+                        start(st)
+            commands: list[Any] = [None] * len(members)
+            for tick in range(1, n + 1):
+                for i, (m, robot) in enumerate(zip(members, robots, strict=True)):
+                    if m.finished:
+                        commands[i] = None
+                        continue
+                    st = m.loop.state
+                    if link is not None and m.team is not None:
+                        m.team.receive(link.receive(m.name, tick), st)
+                    readings = robot.sense()
+                    st.readings = readings
+                    commands[i] = m.loop.engine.step(readings)
+                world.step_all(commands)
+                time_s = tick * world.dt_s
+                for m, robot in zip(members, robots, strict=True):
+                    st = m.loop.state
+                    st.truth = robot.truth()
+                    if not m.finished:
+                        st.tick, st.time_s = tick, time_s
+                        for hook in m.loop.hooks:
+                            hook.on_tick(tick, time_s, st)
+                        if m.team is not None:
+                            m.exported = dict(m.team.exports(st))
+                    if link is not None and m.team is not None:
+                        link.publish(m.name, tick, m.exported)  # a stopped robot's zeros too
+                    self._record(m, robot, time_s)
+                    if not m.finished and (st.stop_reason is not None or first.interrupted):
+                        self._stop(m, tick, time_s)
+                if progress is not None and tick % 40 == 0:
+                    progress(tick, n)
+                if first.interrupted:
+                    status = RunStatus.INTERRUPTED
+                    break
+                if all(m.finished for m in members):
+                    status = RunStatus.STOPPED
+                    break
+        except KeyboardInterrupt:  # a second Ctrl-C during a tick
+            status = RunStatus.INTERRUPTED
+            first.interrupted = True
+        except BaseException:
+            self._finish(raising=False)
+            raise
+        time_s = tick * world.dt_s
+        for m in members:
+            st = m.loop.state
+            if first.interrupted:
+                st.interrupted = True
+                st.stop_reason = st.stop_reason or INTERRUPTED
+            if m.result is None:
+                m.result = LoopResult(
+                    tick,
+                    time_s,
+                    RunStatus.INTERRUPTED if first.interrupted else RunStatus.COMPLETED,
+                    st.stop_reason,
+                    {},
+                )
+        self._finish(raising=True)
+        reasons = [f"{m.name}: {m.result.stop_reason}" for m in members if m.result.stop_reason]
+        return TeamResult(
+            tick,
+            time_s,
+            status,
+            "; ".join(reasons) or None,
+            {m.name: m.result for m in members},  # type: ignore[misc]
+            world.robot_contacts,
+        )
+
+    def _stop(self, m: Member, tick: int, time_s: float) -> None:
+        """A robot is done: it stands still from now on, its exports are zero (and still
+        sent every tick, so that a lost message does not leave a claim standing)."""
+        st = m.loop.state
+        m.finished = True
+        status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
+        m.result = LoopResult(tick, time_s, status, st.stop_reason, {})
+        m.exported = dict.fromkeys(m.exported, 0.0)
+
+    def _record(self, m: Member, robot: Any, time_s: float) -> None:
+        rec = m.loop.recorder
+        if rec is None:
+            return
+        st = m.loop.state
+        values = m.loop.engine.activations
+        if self.link is not None:
+            names = self.link.exports[m.name]
+            own = [m.exported.get(k, 0.0) for k in names]
+            got = list(self.link.receive(m.name, st.tick).values()) if m.team else []
+            values = np.concatenate((values, own, got))
+        rec.record(time_s, values, st.truth, robot.odometry(), st.pose_estimate)
+
+    def _finish(self, raising: bool) -> None:
+        """Every robot's hooks, recorder and event log finished, each even if another
+        failed; the first error raised after all (if ``raising``)."""
+        first: BaseException | None = None
+        for m in self.members:
+            m.loop.state.finishing = True
+            try:
+                m.loop._finish(raising=True)
+            except BaseException as exc:
+                first = first or exc
+        if first is not None and raising:
+            raise first
