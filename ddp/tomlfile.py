@@ -157,7 +157,7 @@ class Table:
     name: str
     data: Mapping[str, Any]
     # keys whose value came from elsewhere than the file (e.g. ``--fault``): key -> source
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, Any] = field(default_factory=dict)
     index: int | None = None  # the entry of an array of tables ([[name]])
 
     @property
@@ -174,7 +174,10 @@ class Table:
         """An InputError at ``key`` (or at the table's header when ``key`` is None); a key
         set on the command line is reported there (``--fault:1:1: ...``)."""
         if key is not None and key in self.sources:
-            return InputError(self.sources[key], message)
+            source = self.sources[key]
+            if isinstance(source, tuple):  # (file, line, col): written elsewhere in a file
+                return InputError(source[0], message, source[1], source[2])
+            return InputError(source, message)
         line, col = self.where(key)
         return InputError(self.doc.path, message, line, col)
 

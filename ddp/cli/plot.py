@@ -12,7 +12,7 @@ from pathlib import Path
 
 import click
 
-from ddp.cli._options import log_and_chronicles
+from ddp.cli._options import log_and_chronicles, robot_option, run_log
 
 MAX_PANELS = 40
 
@@ -21,7 +21,9 @@ MAX_PANELS = 40
 @log_and_chronicles(
     required=False,
     help="Recognize these chronicles and mark their occurrences (and use their thresholds).",
+    run_dirs=True,
 )
+@robot_option
 @click.option(
     "--out",
     "out",
@@ -36,13 +38,19 @@ MAX_PANELS = 40
     "signals first, then the others.",
 )
 def plot(
-    log: str, chronicle_files: tuple[str, ...], out: str | None, chosen: tuple[str, ...]
+    log: str,
+    chronicle_files: tuple[str, ...],
+    robot: str | None,
+    out: str | None,
+    chosen: tuple[str, ...],
 ) -> int:
-    """One lane per signal with its hi/lo bands; occurrences with witness points and fact time."""
+    """One lane per signal with its hi/lo bands; occurrences with witness points and fact
+    time. LOG may be a run directory (its activations; ``--robot`` of a team run's)."""
     from ddp.errors import InputError
     from ddp.logio import read_log
     from ddp.recognizer import load_chronicles, recognize
 
+    log = run_log(log, robot)
     target = Path(out) if out else Path(log).with_suffix(".png")
     if target.suffix.lower() not in (".png", ".svg"):
         raise InputError(target, f"unknown plot format '{target.suffix}' (expected .png or .svg)")

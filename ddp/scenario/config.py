@@ -135,10 +135,11 @@ class RobotEntry:
     sections: dict[str, dict[str, Any]]
     table: Table
 
-    def source(self, key: str) -> str:
-        """``FILE:LINE:COL`` of one of the entry's keys (errors in its sections point there)."""
+    def source(self, key: str) -> tuple[Path | None, int, int]:
+        """File, line and column of one of the entry's keys (errors in its sections point
+        there)."""
         line, col = self.table.where(key)
-        return f"{self.table.doc.path}:{line}:{col}"
+        return (self.table.doc.path, line, col)
 
 
 @dataclass
@@ -160,7 +161,7 @@ class Scenario:
     robots: list[RobotEntry] = field(default_factory=list)  # several robots: [[robots]]
     team: TeamSection = field(default_factory=TeamSection)
     overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
-    override_sources: dict[str, dict[str, str]] = field(default_factory=dict)
+    override_sources: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def folder(self) -> Path:
@@ -184,7 +185,7 @@ class Scenario:
             return None
         return dict(self.table(name).data)
 
-    def override(self, section: str, key: str, value: Any, source: str | None = None) -> None:
+    def override(self, section: str, key: str, value: Any, source: Any = None) -> None:
         """Set ``[section] key = value`` for this run only (``--fault``, ``faults=``);
         errors about it name ``source`` (e.g. ``"--fault"``) when given."""
         self.overrides.setdefault(section, {})[key] = value
@@ -361,8 +362,9 @@ def _robots(doc: TomlDoc, domain: Domain) -> list[RobotEntry]:
         out.append(RobotEntry(name, table.data.get("start", "default"), sections, table))
     if len(out) == 1:
         raise entries[0].error(None, "one [[robots]] entry: a single robot needs none")
-    starts = [r.start for r in out]
-    for r in out:
-        if starts.count(r.start) > 1:
-            raise r.table.error("start", f"two robots start at '{r.start}'")
+    for k, r in enumerate(out):
+        if any(o.start == r.start for o in out[:k]):
+            raise r.table.error(
+                "start" if "start" in r.table.data else None, f"two robots start at '{r.start}'"
+            )
     return out

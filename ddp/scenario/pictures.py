@@ -21,7 +21,7 @@ def write_pictures(parts: Any, gif: bool = False) -> list[Path]:
     run_dir = parts.run_dir
     title = f"{parts.scenario.name}, seed {parts.seed}"
     if hasattr(parts, "team_loop"):
-        from ddp.scenario.team import robot_file
+        from ddp.runfiles import robot_file
 
         written = []
         truths = {}

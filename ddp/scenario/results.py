@@ -43,10 +43,12 @@ class ScenarioRun:
     warnings: list[str] = field(default_factory=list)  # what loading dropped, and why
 
     @classmethod
-    def load(cls, run_dir: str | Path) -> ScenarioRun:
+    def load(cls, run_dir: str | Path, robot: str | None = None) -> ScenarioRun:
+        """A run directory read back; of a team run, one ``robot``'s files and summary."""
         import polars as pl
 
         from ddp.beliefbase.runlog import read_jsonl
+        from ddp.runfiles import robot_file, run_file
         from ddp.tomlfile import read_text
 
         d = Path(run_dir)
@@ -58,8 +60,14 @@ class ScenarioRun:
             raise InputError(d / "run.json", exc.msg, exc.lineno, exc.colno) from None
         if not isinstance(meta, dict) or meta.get("status") not in set(RunStatus):
             raise InputError(d / "run.json", "not a run's run.json (no known 'status')")
+        run_file(d, "run.json", robot, option="robot")  # a team run needs a robot it has
+        summary = meta.get("summary", {})
+        if robot is not None:
+            summary = summary.get("robots", {}).get(robot, {})
+        facts_file = d / robot_file("facts.jsonl", robot)
+        plan_file = d / robot_file("plan.jsonl", robot)
         warnings: list[str] = []  # a crash-cut last line of an event log, dropped
-        events = read_jsonl(d / "facts.jsonl", warnings) if (d / "facts.jsonl").exists() else []
+        events = read_jsonl(facts_file, warnings) if facts_file.exists() else []
         facts = pl.DataFrame(
             {
                 "time": [float(e.get("time", math.nan)) for e in events],
@@ -74,18 +82,18 @@ class ScenarioRun:
                 "chronicle": pl.String,
             },
         )
-        plan = read_jsonl(d / "plan.jsonl", warnings) if (d / "plan.jsonl").exists() else []
+        plan = read_jsonl(plan_file, warnings) if plan_file.exists() else []
         return cls(
             run_dir=d,
             scenario=meta.get("scenario", ""),
             seed=int(meta.get("seed", 0)),
             seconds=float(meta.get("seconds", 0.0)),
             status=RunStatus(meta["status"]),
-            activations=_table(d, "activations"),
-            truth=_table(d, "truth"),
+            activations=_table(d, robot_file("activations", robot)),
+            truth=_table(d, robot_file("truth", robot)),
             facts=facts,
             plan_events=plan,
-            summary=meta.get("summary", {}),
+            summary=summary,
             events=events,
             warnings=warnings,
         )

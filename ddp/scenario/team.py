@@ -20,6 +20,7 @@ from typing import Any
 
 from ddp.errors import OUTPUT_ERRNOS, InputError, OutputError
 from ddp.executive.localization import Setting
+from ddp.runfiles import robot_file
 from ddp.runtime.behavior import BehaviorDefinitionError
 from ddp.runtime.engine import Engine
 from ddp.runtime.events import EventLog
@@ -42,22 +43,6 @@ from ddp.scenario.rundir import RunDirectory
 from ddp.sim.arena import load_arena
 from ddp.sim.robot import Noise
 from ddp.sim.world import SimRobot, World
-
-ROBOT_FILES = ("activations", "truth")
-ROBOT_LOGS = ("facts.jsonl", "plan.jsonl", "problem.pddl")
-
-
-def robot_file(name: str, robot: str | None) -> str:
-    """A run file's name for one robot of a team: ``activations.parquet`` ->
-    ``activations-r2.parquet`` (unchanged for a single robot).
-
-    >>> robot_file("facts.jsonl", "r2"), robot_file("facts.jsonl", None)
-    ('facts-r2.jsonl', 'facts.jsonl')
-    """
-    if not robot:
-        return name
-    stem, dot, ext = name.partition(".")
-    return f"{stem}-{robot}{dot}{ext}"
 
 
 def robot_scenario(scenario: Scenario, entry: RobotEntry) -> Scenario:
@@ -240,7 +225,14 @@ def build_team(
     robot_scenarios = [robot_scenario(scenario, r) for r in entries]
     if DELIBERATION not in skip:
         for sc, r in zip(robot_scenarios, entries, strict=True):
-            _generate_problem(sc, floor_plan, r.start, run_dir, robot_file("problem.pddl", r.name))
+            try:
+                _generate_problem(
+                    sc, floor_plan, r.start, run_dir, robot_file("problem.pddl", r.name)
+                )
+            except InputError as exc:
+                if exc.path != scenario.path or exc.line != 1:
+                    raise  # located already (in the robot's entry, or another file)
+                raise r.table.error(None, f"robot '{r.name}': {exc.message}") from None
     if noise is None:
         noise = replace(Noise(), **scenario.noise)
     for section in sections.values():
@@ -352,8 +344,8 @@ def _robot(
             sc, loop, parts.recognition, setting, robot_file("plan.jsonl", name)
         )
         loop.add_hook(parts.deliberation)
-    for section in sections.values():
-        if section.hooks is not None:
+    for section_name, section in sections.items():
+        if section.hooks is not None and sc.section(section_name) is not None:
             for hook in section.hooks(sc, loop):
                 loop.add_hook(hook)
     member = Member(name, loop, team.member(setting, perception, name, names) if team else None)

@@ -1,0 +1,248 @@
+"""Two robots on one floor (examples/two_robots): both errands done, never touching, by
+ground truth; team variables recorded as they reached each robot; a robot yields at a
+door the other claims. Real physics, clingo and Fast Downward."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+import pytest
+
+from ddp.cli import main
+from ddp.errors import InputError
+from ddp.scenario import ScenarioRun, succeeded
+from ddp.sim.robot import RobotSpec
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "two_robots"
+SEEDS = (0, 1, 2, 3, 4)
+SPEC = RobotSpec()
+DELAY_TICKS = 4  # examples/two_robots: delay_s = 0.1 at 40 Hz
+
+pytestmark = pytest.mark.scenario
+
+
+def corners(x: np.ndarray, y: np.ndarray, th: np.ndarray) -> np.ndarray:
+    """T x 4 x 2 corners of the robot's rectangle at each tick."""
+    hl, hw = SPEC.length_m / 2, SPEC.width_m / 2
+    local = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
+    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
+    return np.stack(
+        [
+            x[:, None] + c * local[:, 0] - s * local[:, 1],
+            y[:, None] + s * local[:, 0] + c * local[:, 1],
+        ],
+        axis=-1,
+    )
+
+
+def separation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per tick, the largest gap between two rectangles along their edge normals
+    (separating axes): > 0 apart, <= 0 touching or overlapping."""
+    gaps = []
+    for poly in (a, b):
+        for k in range(4):
+            edge = poly[:, (k + 1) % 4] - poly[:, k]
+            n = np.stack([-edge[:, 1], edge[:, 0]], axis=-1)
+            n /= np.linalg.norm(n, axis=-1, keepdims=True)
+            pa = np.einsum("tij,tj->ti", a, n)
+            pb = np.einsum("tij,tj->ti", b, n)
+            gaps.append(np.maximum(pb.min(1) - pa.max(1), pa.min(1) - pb.max(1)))
+    return np.max(gaps, axis=0)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = {}
+    for seed in SEEDS:
+        run_dir = tmp_path_factory.mktemp(f"team{seed}") / "run"
+        rc = main(["run", str(EXAMPLE), "--seed", str(seed), "--out", str(run_dir), "--quiet"])
+        out[seed] = (rc, run_dir)
+    return out
+
+
+def truth(run_dir: Path, robot: str) -> pl.DataFrame:
+    return pl.read_parquet(run_dir / f"truth-{robot}.parquet")
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_both_errands_are_done_in_the_right_rooms(runs, seed):
+    rc, run_dir = runs[seed]
+    meta = json.loads((run_dir / "run.json").read_text())
+    assert rc == 0 and succeeded(meta["summary"]), meta["summary"]["stop_reason"]
+    for robot, summary in meta["summary"]["robots"].items():
+        t = truth(run_dir, robot)
+        for letter, entry in summary["letters"].items():
+            assert entry["delivered"], (robot, letter, entry)
+            # by ground truth, independently of the run's own check: where the robot was
+            # when the delivery was believed
+            k = int(np.searchsorted(t["time"].to_numpy(), entry["time_s"] - 1e-9))
+            assert t["region"][k] == entry["to"], (robot, letter)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_robots_never_touch(runs, seed):
+    _, run_dir = runs[seed]
+    a, b = truth(run_dir, "r1"), truth(run_dir, "r2")
+    n = min(a.height, b.height)
+    gap = separation(
+        corners(a["x"].to_numpy()[:n], a["y"].to_numpy()[:n], a["theta"].to_numpy()[:n]),
+        corners(b["x"].to_numpy()[:n], b["y"].to_numpy()[:n], b["theta"].to_numpy()[:n]),
+    )
+    assert gap.min() > 0.01, f"closest {gap.min():.3f} m at t={a['time'][int(gap.argmin())]}"
+    assert json.loads((run_dir / "run.json").read_text())["summary"]["robot_contacts"] == 0
+
+
+def test_team_variables_are_recorded_as_they_reached_the_other_robot(runs):
+    _, run_dir = runs[0]
+    r1 = pl.read_parquet(run_dir / "activations-r1.parquet")
+    r2 = pl.read_parquet(run_dir / "activations-r2.parquet")
+    sent = r1["DoorClaim"].to_numpy()
+    got = r2["r1_DoorClaim"].to_numpy()
+    assert sent.max() == 1.0  # r1 claimed doors
+    n = min(len(sent), len(got))
+    # a message sent at tick k arrives at tick k + delay; lost ones leave older values
+    exact = got[DELAY_TICKS:n] == sent[: n - DELAY_TICKS]
+    assert exact.mean() > 0.97
+    assert (got[:DELAY_TICKS] == 0).all()
+    # r2's own exports are in its file too, and its Yield behavior
+    assert {"DoorClaim", "DoorX", "DoorY", "Yield"} <= set(r2.columns)
+
+
+def test_tools_take_one_robot_of_a_team_run(runs):
+    _, run_dir = runs[0]
+    one = ScenarioRun.load(run_dir, robot="r2")
+    meta = json.loads((run_dir / "run.json").read_text())
+    assert one.summary == meta["summary"]["robots"]["r2"]
+    assert [r["fact"] for r in one.recognized("InRoom")] == meta["summary"]["robots"]["r2"][
+        "recognized"
+    ]
+    with pytest.raises(InputError, match="several robots"):
+        ScenarioRun.load(run_dir)
+    assert (run_dir / "trajectory.png").is_file() and (run_dir / "activations-r1.png").is_file()
+
+
+DOORWAY = """
+[scenario]
+name = "doorway"
+seconds = 25
+
+[arena]
+file = "floor.toml"
+
+[[robots]]
+name = "r1"
+start = "doorway"
+
+[[robots]]
+name = "r2"
+start = "approach"
+
+[team]
+delay_s = 0.1
+"""
+
+
+def test_a_robot_waits_while_the_other_claims_the_door(tmp_path):
+    floor = (EXAMPLE / "floor.toml").read_text()
+    # r1 stands in doorb (jambs at x = 0, y 7.992-9.156), facing into roomb; r2 comes up
+    # the corridor along the west wall towards it
+    floor += '\n[[starts]]\nname = "doorway"\nat = [0.0, 8.574]\nheading_deg = 180\n'
+    floor += '\n[[starts]]\nname = "approach"\nat = [0.75, 6.3]\nheading_deg = 90\n'
+    (tmp_path / "floor.toml").write_text(floor)
+    (tmp_path / "scenario.toml").write_text(DOORWAY)
+    assert main(
+        ["run", str(tmp_path), "--out", str(tmp_path / "run"), "--quiet", "--no-plots"]
+    ) in (0, 1)
+    run_dir = tmp_path / "run"
+    r1 = pl.read_parquet(run_dir / "activations-r1.parquet")
+    r2 = pl.read_parquet(run_dir / "activations-r2.parquet")
+    t2 = truth(run_dir, "r2")
+    claim = r1["DoorClaim"].to_numpy()
+    yielding = r2["Yield"].to_numpy() > 0.5
+    assert claim[1] == 1.0  # r1 in the doorway claims it from the first tick
+    assert yielding[:40].any()  # r2 yields within a second
+    # while r2 yields fully it stands: under 5 cm over the wait, once it has braked
+    x, y = t2["x"].to_numpy(), t2["y"].to_numpy()
+    full = np.flatnonzero(r2["Yield"].to_numpy() > 0.9)
+    assert len(full) > 40  # a wait of more than a second
+    moved = math.hypot(x[full[-1]] - x[full[0] + 10], y[full[-1]] - y[full[0] + 10])
+    assert moved < 0.05, moved
+    # and r2 goes on once r1's claim has ended (as r2 received it)
+    got = r2["r1_DoorClaim"].to_numpy() > 0.5
+    begun = int(np.argmax(got))
+    assert got[begun] and not got[begun:].all(), "r1 never left the doorway"
+    ended = begun + int(np.argmin(got[begun:]))
+    assert not yielding[ended + 60 : ended + 400].any()
+    assert r2["FollowLeftWall"].to_numpy()[ended : ended + 400].max() > 0.9
+
+
+TEAM = """[scenario]
+name = "t"
+
+[arena]
+file = "floor.toml"
+
+[[robots]]
+name = "r1"
+start = "default"
+
+[[robots]]
+name = "r2"
+start = "north"
+"""
+
+
+@pytest.mark.parametrize(
+    ("edit", "line", "message"),
+    [
+        (('name = "r2"', 'name = "R2"'), 12, "robot name 'R2'"),
+        (('name = "r2"', 'name = "r1"'), 12, "two robots named 'r1'"),
+        (('start = "north"', 'start = "default"'), 13, "two robots start at 'default'"),
+        (('start = "north"', 'start = "attic"'), 13, "no start pose named 'attic'"),
+        (('start = "north"', 'start = "north"\nspeed = 2'), 14, "unknown key 'speed'"),
+        (('start = "north"', 'start = "north"\nerrand = 3'), 14, "'errand' must be a table"),
+        (('start = "north"', 'start = "north"\n\n[team]\nloss = 1.5'), 16, "'loss'"),
+        (('start = "north"', 'start = "north"\n\n[team]\ndelay_s = -1'), 16, "'delay_s'"),
+    ],
+)
+def test_bad_robots_are_located_errors(tmp_path, capsys, edit, line, message):
+    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
+    (tmp_path / "scenario.toml").write_text(TEAM.replace(*edit))
+    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    err = capsys.readouterr().err
+    assert f"scenario.toml:{line}:" in err and message in err, err
+
+
+def test_a_robot_errand_error_points_at_its_entry(tmp_path, capsys):
+    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
+    text = TEAM.replace('start = "north"', 'start = "north"\nerrand = { deliver = ["x=attic"] }')
+    text = text.replace(
+        'start = "default"', 'start = "default"\nerrand = { deliver = ["y=roomb"] }'
+    )
+    text += (
+        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
+            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
+        )
+    )
+    (tmp_path / "scenario.toml").write_text(text)
+    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "scenario.toml:15:1: no room 'attic'" in err, err
+
+
+def test_a_robot_without_an_errand_is_told_at_its_entry(tmp_path, capsys):
+    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
+    text = TEAM.replace('start = "north"', 'start = "north"\nerrand = { deliver = ["x=roomb"] }')
+    text += (
+        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
+            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
+        )
+    )
+    (tmp_path / "scenario.toml").write_text(text)
+    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "scenario.toml:7:1: robot 'r1': " in err and "deliver" in err, err
