@@ -9,6 +9,7 @@ engine, except ``wall_s``, ``setup_s`` and ``attempt``.
 
 from __future__ import annotations
 
+import json
 import os
 import time
 import traceback
@@ -19,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ddp.runfiles import run_robots
 from ddp.sweep.cases import Case
 from ddp.sweep.judge import FactScore, Source, pose_errors_m, score_facts
 
@@ -60,6 +62,7 @@ class RunRecord:
     pose_err_p50_m: float | None = None
     pose_err_p95_m: float | None = None
     pose_err_max_m: float | None = None
+    robot_contacts: int | None = None  # several robots: ticks they touched (ground truth)
     wall_s: float = 0.0  # in the worker, from the start of the case to its record
     setup_s: float = 0.0  # of which: the assembly of the closed loop
     attempt: int = 1  # 2: its worker died on the first attempt and it was retried
@@ -140,21 +143,27 @@ def run_case(case: Case) -> RunRecord:
         )
         setup_s = time.perf_counter() - t0
         try:
-            deliberating = parts.deliberation is not None
+            deliberating = any(
+                p.deliberation is not None for p in getattr(parts, "robots", [parts])
+            )
             chronicles = list(parts.scenario.chronicles)
             parts.run(case.seconds)
         finally:
             parts.release()
-        run = ScenarioRun.load(parts.run_dir)
+        robots = run_robots(parts.run_dir)
+        runs = [ScenarioRun.load(parts.run_dir, robot=r) for r in robots or [None]]
+        meta_summary = json.loads((parts.run_dir / "run.json").read_text())["summary"]
     except DDPError as exc:
         return failed_record(case, str(exc), attempt)
     except Exception as exc:  # a bug: the sweep goes on, the record names it
         return failed_record(
             case, f"internal error: {type(exc).__name__}: {exc}", attempt, traceback.format_exc()
         )
-    s = run.summary
-    letters = s.get("letters")
-    err = pose_errors_m(run.truth) if run.truth.height else np.array([])
+    run = runs[0]
+    per_robot = [r.summary for r in runs]
+    letters = [r.get("letters") for r in per_robot]
+    counted = [x for x in letters if x is not None]
+    err = np.concatenate([pose_errors_m(r.truth) for r in runs if r.truth.height] or [[]])
     status = str(run.status)
     outcome = (
         Outcome.COMPLETED
@@ -163,7 +172,17 @@ def run_case(case: Case) -> RunRecord:
         if status == "interrupted"
         else Outcome.FAILED
     )
-    goal = s.get("goal_status")
+    goals = [s.get("goal_status") for s in per_robot]
+    goal = None if all(g is None for g in goals) else _worst(goals)
+    why = [
+        (f"{r}: " if robots else "") + str(s.get("goal_reason", ""))
+        for r, s in zip(robots or [""], per_robot, strict=True)
+        if s.get("goal_status") not in (None, "reached")
+    ]
+    sources = (Source.CHRONICLE, Source.BELIEF) if deliberating else (Source.CHRONICLE,)
+    facts = _merge(
+        [score_facts(r.truth, r.events, _chronicle_facts(chronicles), sources) for r in runs]
+    )
     return RunRecord(
         case.index,
         case.name,
@@ -172,28 +191,56 @@ def run_case(case: Case) -> RunRecord:
         outcome,
         status=status,
         goal=None if goal is None else str(goal),
-        why_not="" if goal in (None, "reached") else str(s.get("goal_reason", "")),
-        succeeded=succeeded(s),
-        sim_s=float(s.get("time_s", run.seconds)),
-        ticks=int(s.get("ticks", 0)),
-        delivered=None if letters is None else len(s.get("delivered", [])),
-        letters=None if letters is None else len(letters),
-        false_claims=len(s.get("false_claims", [])),
-        recognized=tuple(str(f) for f in s.get("recognized", [])),
-        facts=score_facts(
-            run.truth,
-            run.events,
-            _chronicle_facts(chronicles),
-            (Source.CHRONICLE, Source.BELIEF) if deliberating else (Source.CHRONICLE,),
-        ),
+        why_not="; ".join(why),
+        succeeded=succeeded(meta_summary),
+        sim_s=float(meta_summary.get("time_s", run.seconds)),
+        ticks=int(meta_summary.get("ticks", 0)),
+        delivered=sum(len(s.get("delivered", [])) for s in per_robot) if counted else None,
+        letters=sum(len(x) for x in counted) if counted else None,
+        false_claims=sum(len(s.get("false_claims", [])) for s in per_robot),
+        recognized=tuple(str(f) for s in per_robot for f in s.get("recognized", [])),
+        facts=facts,
         pose_err_p50_m=_round(np.percentile(err, 50)) if len(err) else None,
         pose_err_p95_m=_round(np.percentile(err, 95)) if len(err) else None,
         pose_err_max_m=_round(err.max()) if len(err) else None,
+        robot_contacts=meta_summary.get("robot_contacts"),
         wall_s=time.perf_counter() - t0,
         setup_s=setup_s,
         attempt=attempt,
-        error="" if outcome is Outcome.COMPLETED else str(s.get("stop_reason") or status),
+        error=""
+        if outcome is Outcome.COMPLETED
+        else str(meta_summary.get("stop_reason") or status),
     )
+
+
+def _worst(goals: list[Any]) -> str:
+    """A team's goal status: reached only if every robot's was, else the first other."""
+    others = [str(g) for g in goals if g not in (None, "reached")]
+    return others[0] if others else "reached"
+
+
+def _merge(scores: list[tuple[FactScore, ...]]) -> tuple[FactScore, ...]:
+    """Several robots' scores of the same fact and source, added up."""
+    if len(scores) == 1:
+        return scores[0]
+    merged: dict[tuple[str, Source], FactScore] = {}
+    for score in (f for one in scores for f in one):
+        key = (score.fact, score.source)
+        if key not in merged:
+            merged[key] = score
+            continue
+        m = merged[key]
+        merged[key] = FactScore(
+            m.fact,
+            m.source,
+            m.judged,
+            m.visits + score.visits,
+            m.found + score.found,
+            m.recs + score.recs,
+            m.correct + score.correct,
+            m.latencies_s + score.latencies_s,
+        )
+    return tuple(merged.values())
 
 
 def _round(x: float) -> float:

@@ -246,3 +246,17 @@ def test_a_robot_without_an_errand_is_told_at_its_entry(tmp_path, capsys):
     assert main(["check", str(tmp_path / "scenario.toml")]) == 2
     err = capsys.readouterr().err
     assert "scenario.toml:7:1: robot 'r1': " in err and "deliver" in err, err
+
+
+def test_a_sweep_of_a_team_judges_every_robot(tmp_path, capsys):
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(EXAMPLE), "--seeds", "0", "--out", str(out), "--workers", "1"]) == 0
+    (record,) = [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
+    meta = json.loads((out / "seed0" / "run.json").read_text())
+    robots = meta["summary"]["robots"]
+    assert record["succeeded"] and record["goal"] == "reached"
+    assert record["robot_contacts"] == 0 == meta["summary"]["robot_contacts"]
+    assert record["letters"] == sum(len(r["letters"]) for r in robots.values()) == 4
+    assert record["delivered"] == 4
+    inroom = next(f for f in record["facts"] if f["fact"] == "InRoom" and f["source"] == "belief")
+    assert inroom["correct"] == inroom["recs"] > 0
