@@ -101,11 +101,18 @@ class Recorder:
         truth: Truth,
         odom: Pose,
         estimate: Sequence[float] | None = None,
+        extra: Sequence[float] | None = None,
     ) -> None:
-        """One tick; ``estimate`` is the robot's pose estimate (the odometry if None)."""
+        """One tick; ``estimate`` is the robot's pose estimate (the odometry if None);
+        ``extra``: the values of the signals after the activations (e.g. team variables)."""
         k = self._k
         self._t[k] = time_s
-        self._act[k] = activations
+        if extra is None:
+            self._act[k] = activations
+        else:
+            n = len(activations)
+            self._act[k, :n] = activations
+            self._act[k, n:] = extra
         est = odom if estimate is None else estimate
         self._truth[k] = (
             truth.x,

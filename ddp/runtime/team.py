@@ -73,7 +73,7 @@ class TeamLink:
     first arrives). Seeded: a run is reproducible.
 
     >>> link = TeamLink({"r1": ("DoorClaim",), "r2": ("DoorClaim",)}, LinkSettings(0.05), 0.025)
-    >>> link.publish("r1", 0, {"DoorClaim": 1.0})
+    >>> link.publish("r1", 0, {"DoorClaim": 1.0})  # every name it exports
     >>> link.receive("r2", 1)["r1_DoorClaim"], link.receive("r2", 2)["r1_DoorClaim"]
     (0.0, 1.0)
     """
@@ -97,54 +97,75 @@ class TeamLink:
         self.settings = settings
         self.delay_ticks = round(settings.delay_s / dt_s)
         self.board = TeamVariables()
-        for robot, names in self.exports.items():
-            for name in names:
-                self.board.export(robot, f"{robot}_{name}")
+        self._keys = {r: tuple(f"{r}_{n}" for n in names) for r, names in self.exports.items()}
+        self._declared = {r: frozenset(names) for r, names in self.exports.items()}
+        for robot, keys in self._keys.items():
+            for key in keys:
+                self.board.export(robot, key)
         self._rng = np.random.default_rng([seed, 0x7EA])
-        self._queues = {
-            (sender, receiver): collections.deque()
-            for sender in self.exports
-            for receiver in self.exports
-            if sender != receiver
-        }
+        self._draws = np.empty(0)
+        self._next = 0
+        # per sender, its receivers' queues of (arrival tick, keys, values)
+        self._outboxes: dict[str, list[collections.deque]] = {r: [] for r in self.exports}
+        self._inboxes: dict[str, list[collections.deque]] = {r: [] for r in self.exports}
+        for sender in self.exports:
+            for receiver in self.exports:
+                if sender != receiver:
+                    queue: collections.deque = collections.deque()
+                    self._outboxes[sender].append(queue)
+                    self._inboxes[receiver].append(queue)
         self._views = {
             receiver: {
-                f"{sender}_{name}": 0.0
-                for sender, names in self.exports.items()
+                key: 0.0
+                for sender, keys in self._keys.items()
                 if sender != receiver
-                for name in names
+                for key in keys
             }
             for receiver in self.exports
         }
         self.sent = 0
         self.lost = 0
 
+    def _lost(self) -> bool:
+        """One draw of the loss (drawn in blocks: one message is one number)."""
+        if self._next == len(self._draws):
+            self._draws = self._rng.random(4096)
+            self._next = 0
+        self._next += 1
+        return bool(self._draws[self._next - 1] < self.settings.loss)
+
     def received_names(self, robot: str) -> list[str]:
         """The names ``robot`` receives, in a fixed order (its recorded columns)."""
         return list(self._views[robot])
 
     def publish(self, robot: str, tick: int, values: dict[str, float]) -> None:
-        """``robot``'s exports of ``tick``; a name it does not export is a PermissionError."""
-        for name, value in values.items():
-            self.board.set(robot, f"{robot}_{name}", value)
-        message = {f"{robot}_{name}": float(v) for name, v in values.items()}
+        """``robot``'s exports of ``tick`` (all its names); a name it does not export is a
+        KeyError."""
+        if values.keys() != self._declared[robot]:
+            unknown = sorted(set(values) - self._declared[robot])
+            missing = sorted(self._declared[robot] - set(values))
+            raise KeyError(
+                f"no team variable '{unknown[0]}' of {robot}"
+                if unknown
+                else f"{robot} must publish all its team variables (missing {missing[0]})"
+            )
+        keys = self._keys[robot]
+        vals = tuple(float(values[n]) for n in self.exports[robot])
+        self.board._values.update(zip(keys, vals, strict=True))  # declared: owned by robot
         arrive = tick + max(self.delay_ticks, 1)  # read at the earliest on the next tick
         loss = self.settings.loss
-        for (sender, _receiver), queue in self._queues.items():
-            if sender != robot:
-                continue
+        for queue in self._outboxes[robot]:
             self.sent += 1
-            if loss and self._rng.random() < loss:
+            if loss and self._lost():
                 self.lost += 1
                 continue
-            queue.append((arrive, message))
+            queue.append((arrive, keys, vals))
 
     def receive(self, robot: str, tick: int) -> dict[str, float]:
         """What ``robot`` knows of the others' team variables at ``tick``."""
         view = self._views[robot]
-        for (_sender, receiver), queue in self._queues.items():
-            if receiver != robot:
-                continue
+        for queue in self._inboxes[robot]:
             while queue and queue[0][0] <= tick:
-                view.update(queue.popleft()[1])
+                _, keys, vals = queue.popleft()
+                view.update(zip(keys, vals, strict=True))
         return view

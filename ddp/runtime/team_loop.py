@@ -17,8 +17,6 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
-import numpy as np
-
 from ddp.runtime.loop import (
     INTERRUPTED,
     ClosedLoop,
@@ -199,13 +197,15 @@ class TeamLoop:
         if rec is None:
             return
         st = m.loop.state
-        values = m.loop.engine.activations
+        extra = None
         if self.link is not None:
-            names = self.link.exports[m.name]
-            own = [m.exported.get(k, 0.0) for k in names]
-            got = list(self.link.receive(m.name, st.tick).values()) if m.team else []
-            values = np.concatenate((values, own, got))
-        rec.record(time_s, values, st.truth, robot.odometry(), st.pose_estimate)
+            exported = m.exported
+            extra = [exported.get(k, 0.0) for k in self.link.exports[m.name]]
+            if m.team is not None:
+                extra += self.link.receive(m.name, st.tick).values()
+        rec.record(
+            time_s, m.loop.engine.activations, st.truth, robot.odometry(), st.pose_estimate, extra
+        )
 
     def _finish(self, raising: bool) -> None:
         """Every robot's hooks, recorder and event log finished, each even if another

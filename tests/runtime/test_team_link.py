@@ -28,14 +28,18 @@ def test_a_value_arrives_after_the_delay_and_not_before():
 def test_a_robot_receives_only_the_others_values():
     lk = link()
     assert lk.received_names("r1") == ["r2_DoorClaim", "r2_DoorX"]
-    lk.publish("r1", 0, {"DoorClaim": 1.0})
+    lk.publish("r1", 0, {"DoorClaim": 1.0, "DoorX": 3.0})
     assert lk.receive("r1", 100) == {"r2_DoorClaim": 0.0, "r2_DoorX": 0.0}
+    assert lk.receive("r2", 100) == {"r1_DoorClaim": 1.0, "r1_DoorX": 3.0}
 
 
-def test_only_declared_names_can_be_published():
+def test_only_declared_names_can_be_published_and_all_of_them():
     lk = link()
-    with pytest.raises(KeyError, match="no team variable"):
-        lk.publish("r1", 0, {"Speed": 1.0})
+    with pytest.raises(KeyError, match="no team variable 'Speed'"):
+        lk.publish("r1", 0, {"DoorClaim": 1.0, "DoorX": 0.0, "Speed": 1.0})
+    with pytest.raises(KeyError, match="missing DoorX"):
+        lk.publish("r1", 0, {"DoorClaim": 1.0})
+    assert lk.board.owner("r1_DoorClaim") == "r1"
 
 
 def test_lost_messages_keep_the_last_value_that_arrived_and_the_rate_is_the_loss():

@@ -125,7 +125,13 @@ class DoorCourtesy:
         self.perception = perception
         self.name = name
         self.rank = list(robots).index(name)
-        self.ranks = {r: k for k, r in enumerate(robots) if r != name}  # the others'
+        # the others' received names and ranks: (DoorClaim, DoorX, DoorY, rank)
+        self._others = [
+            (f"{r}_DoorClaim", f"{r}_DoorX", f"{r}_DoorY", k)
+            for k, r in enumerate(robots)
+            if r != name
+        ]
+        self._none = {"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0}
         self.claim: tuple[float, float] | None = None
         self._index: dict[str, int] | None = None
 
@@ -138,27 +144,32 @@ class DoorCourtesy:
 
     def exports(self, state: Any) -> dict[str, float]:
         if self._index is None:
-            self._index = {n: i for i, n in enumerate(state.engine.behavior_names)}
-        act, i = state.engine.activations, self._index
+            names = state.engine.behavior_names
+            self._index = (
+                names.index("Yield"),
+                names.index("TurnToDoor"),
+                names.index("GoThruDoor"),
+            )
+        yield_, turn, go = self._index
+        act = state.engine.activations
         x, y = self._pose(state)
-        near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2, default=None)
         self.claim = None
-        if near is not None and act[i["Yield"]] < 0.5:
+        if self.doors and act[yield_] < 0.5:
+            near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2)
             dist = math.hypot(near[0] - x, near[1] - y)
-            passing = max(act[i["TurnToDoor"]], act[i["GoThruDoor"]]) > 0.5
-            if dist < self.doorway_m or (passing and dist < self.claim_m):
+            if dist < self.doorway_m or (dist < self.claim_m and max(act[turn], act[go]) > 0.5):
                 self.claim = near
         if self.claim is None:
-            return {"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0}
+            return self._none
         return {"DoorClaim": 1.0, "DoorX": self.claim[0], "DoorY": self.claim[1]}
 
     def receive(self, values: Mapping[str, float], state: Any) -> None:
-        x, y = self._pose(state)
         busy = 0.0
-        for other, rank in self.ranks.items():
-            if values.get(f"{other}_DoorClaim", 0.0) < 0.5:
+        for claim, kx, ky, rank in self._others:
+            if values[claim] < 0.5:
                 continue
-            dx, dy = values[f"{other}_DoorX"], values[f"{other}_DoorY"]
+            x, y = self._pose(state)
+            dx, dy = values[kx], values[ky]
             if math.hypot(dx - x, dy - y) >= self.yield_m:
                 continue
             mine = self.claim
@@ -166,6 +177,7 @@ class DoorCourtesy:
             if same and self.rank < rank:
                 continue  # the same door at once: the first robot goes
             busy = 1.0
+            break
         self.perception.door_busy = busy
 
 
