@@ -162,8 +162,16 @@ def run(
             robot = event.get("robot")  # one robot of a team: its name first
             click.echo(f"{robot:<4}{describe_event(event)}" if robot else describe_event(event))
 
+    from ddp.scenario import load_scenario
+
+    loaded = load_scenario(resolve_scenario(scenario))
+    if loaded.robots and (open_shell or shell_at):
+        raise click.UsageError(
+            "--shell and --shell-at take one robot: after the run, "
+            f"ddp shell RUN_DIR --robot {loaded.robots[0].name}"
+        )
     parts = prepare(
-        resolve_scenario(scenario),
+        loaded,
         seed=seed,
         out=out,
         arena=arena,
@@ -198,11 +206,6 @@ def _run(
     from ddp.scenario.results import succeeded
 
     sc, run_dir = parts.scenario, parts.run_dir
-    if hasattr(parts, "team_loop") and (open_shell or shell_at):
-        raise click.UsageError(
-            "--shell and --shell-at take one robot: after the run, "
-            f"ddp shell {run_dir} --robot {parts.names[0]}"
-        )
     secs = sc.seconds if seconds is None else seconds
     dt_s = parts.world.dt_s
     sessions: list[ShellSession] = []

@@ -86,6 +86,10 @@ def prepare(
             raise InputError("--fault", str(exc)) from None
         scenario.override(domain.fault_section, name, value, source="--fault")
     if errands:
+        if scenario.robots:
+            raise InputError(
+                "--deliver", "with several robots, each [[robots]] entry gives its own errand"
+            )
         if domain.apply_errands is None:
             raise InputError("--deliver", f"domain '{domain.name}' has no errands")
         domain.apply_errands(scenario, list(errands))

@@ -260,3 +260,20 @@ def test_a_sweep_of_a_team_judges_every_robot(tmp_path, capsys):
     assert record["delivered"] == 4
     inroom = next(f for f in record["facts"] if f["fact"] == "InRoom" and f["source"] == "belief")
     assert inroom["correct"] == inroom["recs"] > 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--deliver", "letter1=roomb"], "--deliver:1:1: with several robots"),
+        (["--start", "north"], "--start:1:1: with several robots"),
+        (["--shell"], "--shell and --shell-at take one robot"),
+    ],
+)
+def test_single_robot_options_are_refused_for_a_team_and_nothing_is_written(
+    tmp_path, capsys, args, message
+):
+    out = tmp_path / "run"
+    assert main(["run", str(EXAMPLE), "--out", str(out), "--quiet", *args]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
