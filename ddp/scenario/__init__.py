@@ -22,13 +22,20 @@ from typing import Any
 from ddp.errors import InputError
 from ddp.scenario.assembly import Parts, build, check_scenario, deliberation_config, trial_build
 from ddp.scenario.config import Scenario, load_scenario
-from ddp.scenario.results import ScenarioRun, default_run_dir, succeeded, write_run_json
+from ddp.scenario.results import (
+    ScenarioRun,
+    TeamRun,
+    default_run_dir,
+    succeeded,
+    write_run_json,
+)
 from ddp.scenario.rundir import claim
 
 __all__ = [
     "Parts",
     "Scenario",
     "ScenarioRun",
+    "TeamRun",
     "build",
     "check_scenario",
     "default_run_dir",
@@ -123,7 +130,7 @@ def run_scenario(
     ``faults`` (``{"door_closed": "doorb"}``, see ``ddp.domains.office.faults``),
     ``skip_sections`` (``("deliberation",)``: the behaviors alone), ``hooks`` (extra loop
     hooks), ``recognize`` (bool), ``progress`` (callable(tick, n)), ``on_event``
-    (callable(event)).
+    (callable(event)). A scenario with several robots gives a :class:`TeamRun`.
     """
     progress = overrides.pop("progress", None)
     parts = prepare(path, seed=seed, out=out, **overrides)
@@ -131,4 +138,6 @@ def run_scenario(
         parts.run(seconds, progress=progress)
     finally:
         parts.release()
+    if getattr(parts, "team_loop", None) is not None:
+        return TeamRun.load(parts.run_dir)  # type: ignore[return-value]
     return ScenarioRun.load(parts.run_dir)

@@ -171,6 +171,33 @@ class ScenarioRun:
         return {**self.activations.row(i, named=True), **self.truth.row(i, named=True)}
 
 
+@dataclass
+class TeamRun:
+    """A team run read back: its outcome and each robot's :class:`ScenarioRun`."""
+
+    run_dir: Path
+    status: RunStatus
+    summary: dict[str, Any]  # run.json's: the team's, each robot's under "robots"
+    robots: dict[str, ScenarioRun]
+
+    @property
+    def robot_contacts(self) -> int:
+        """Ticks on which two robots touched, by ground truth."""
+        return int(self.summary.get("robot_contacts", 0))
+
+    @classmethod
+    def load(cls, run_dir: str | Path) -> TeamRun:
+        from ddp.runfiles import run_robots
+
+        d = Path(run_dir)
+        robots = {name: ScenarioRun.load(d, robot=name) for name in run_robots(d)}
+        if not robots:
+            raise InputError(d / "run.json", "not a run with several robots (no 'robots')")
+        first = next(iter(robots.values()))
+        meta = json.loads((d / "run.json").read_text(encoding="utf-8"))
+        return cls(d, first.status, meta.get("summary", {}), robots)
+
+
 def _table(run_dir: Path, name: str) -> Any:
     """``NAME.parquet``, else the recorder's stream ``NAME.arrows`` of a run cut short
     (every batch flushed before the end)."""

@@ -277,3 +277,12 @@ def test_single_robot_options_are_refused_for_a_team_and_nothing_is_written(
     assert main(["run", str(EXAMPLE), "--out", str(out), "--quiet", *args]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_run_scenario_gives_a_team_run(tmp_path):
+    from ddp.scenario import TeamRun, run_scenario
+
+    run = run_scenario(EXAMPLE, seed=0, out=tmp_path / "run", seconds=20.0)
+    assert isinstance(run, TeamRun)
+    assert set(run.robots) == {"r1", "r2"} and run.robot_contacts == 0
+    assert run.robots["r1"].truth.height == run.robots["r2"].truth.height == 20 * 40 + 1
