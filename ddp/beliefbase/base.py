@@ -36,6 +36,7 @@ from ddp.beliefbase.query import match_query, parse_query
 from ddp.beliefbase.records import (
     ACCEPTED,
     ASSERTED,
+    ENDED,
     RECOGNIZED,
     REJECTED,
     RETRACTED,
@@ -198,6 +199,44 @@ class BeliefBase:
         events += self._derive(self._solver.decide(None).inferred, time_s)
         return self._log(events)
 
+    def end(
+        self,
+        fact: Atom | str,
+        time_s: float,
+        source: Source,
+        valid_until: float | None = None,
+        any_args: bool = False,
+    ) -> list[Event]:
+        """A durative fact's span ended (a chronicle's ``ends``): an ``ended`` event for each
+        believed atom that is ``fact`` (with ``any_args``: any atom of its predicate).
+
+        ``valid_until`` is when the fact stopped holding (the ending point's time); a
+        belief that started to hold at or after it (``valid_from``, else ``since``) is not
+        ended, as a span ends only at an end after its start. No events when nothing matches.
+        """
+        fact = Atom.parse(fact)
+        time_s = self._advance(time_s)
+        name = source.detail.get("chronicle") if source.kind == "chronicle" else None
+        reason = f"ended by {name}" if name else "ended"
+        events = []
+        for atom in sorted(self._believed):
+            if atom != fact and not (any_args and atom.predicate == fact.predicate):
+                continue
+            belief = self._believed[atom]
+            start = belief.since if belief.valid_from is None else belief.valid_from
+            if valid_until is not None and start >= valid_until:
+                continue
+            self._believed.pop(atom)
+            self.history.close(atom, time_s, reason, valid_until)
+            self._solver.set_believed(atom, False)
+            detail = dict(source.detail)
+            if valid_until is not None:
+                detail["valid_until"] = valid_until
+            events.append(Event(time_s, ENDED, str(atom), Source(source.kind, detail), reason))
+        if events:
+            events += self._derive(self._solver.decide(None).inferred, time_s)
+        return self._log(events)
+
     def _decide(
         self, atom: Atom, time_s: float, source: Source, verb: BeliefEvent, valid_from: float | None
     ) -> list[Event]:
@@ -298,6 +337,12 @@ class BeliefBase:
                         "(a run retracts the older fact first)"
                     )
                 self._believe(atom, time_s, source, source.detail.get("fact_time"))
+        elif event.event == ENDED:
+            if atom in self._believed:
+                self._believed.pop(atom)
+                until = source.detail.get("valid_until")
+                self.history.close(atom, time_s, event.reason or "ended", until)
+                self._solver.set_believed(atom, False)
         elif event.event == RETRACTED:
             if atom in self._believed and not derived:
                 self._unbelieve(atom, time_s, event.reason or "retracted")
@@ -319,6 +364,16 @@ class BeliefBase:
         if at is None:
             return sorted({*self._believed, *self._derived})
         return self.history.believed_at(at)
+
+    def spans(self, pattern: str | None = None) -> list[Belief]:
+        """The periods believed of every atom matching ``pattern`` (``InRoom(X)``; None:
+        every atom), ordered by atom and start: ``since`` .. ``until`` (None while
+        believed), with ``valid_from`` / ``valid_until`` when the sources say."""
+        atoms = self.history.atoms
+        if pattern is not None:
+            literals = parse_query(pattern)
+            atoms = [a for a in atoms if match_query(literals, [a])]
+        return [p for a in atoms for p in self.history.periods(a)]
 
     def derived(self) -> dict[Atom, tuple[Atom, ...]]:
         """The facts currently derived by rules, with their premises."""
@@ -344,7 +399,7 @@ class BeliefBase:
             )
         if events:
             last = events[-1]
-            status = last.event if last.event in (REJECTED, RETRACTED) else "unknown"
+            status = last.event if last.event in (REJECTED, RETRACTED, ENDED) else "unknown"
             return Explanation(atom, status, last.time, last.source, last.reason, None, events)
         return Explanation(atom, "unknown", reason="never heard of")
 

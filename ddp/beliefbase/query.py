@@ -22,6 +22,7 @@ at: "at"i NUMBER
         | "why"i literal             -> why
         | "assert"i literal          -> assert_
         | "retract"i literal         -> retract
+        | "spans"i [literal]         -> spans
         | WORD                       -> word
 conj: literal ("," literal)*
 literal: PREDICATE ["(" [term ("," term)*] ")"]
@@ -75,7 +76,7 @@ class Literal:
 
 @dataclass(frozen=True)
 class Command:
-    """A parsed shell line: ``kind`` is query/why/assert/retract or a word like ``goals``."""
+    """A parsed shell line: ``kind`` is query/why/assert/retract/spans or a word like ``goals``."""
 
     kind: str
     at: float | None = None
@@ -109,6 +110,9 @@ class _ToData(Transformer):
 
     def retract(self, items):
         return Command("retract", None, (items[0],))
+
+    def spans(self, items):
+        return Command("spans", None, (items[0],) if items[0] is not None else ())
 
     def word(self, items):
         return Command(str(items[0]).lower())

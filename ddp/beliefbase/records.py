@@ -24,14 +24,18 @@ class BeliefEvent(StrEnum):
     """A belief ended (retracted, superseded, or no longer derivable)."""
     ASSERTED = "asserted"
     """A fact from a trusted source (localization, the executor, the domain, the user)."""
+    ENDED = "ended"
+    """A durative fact's span ended: a chronicle's ``ends`` (the source: that chronicle,
+    ``valid_until`` the time its ending point gives)."""
 
 
-RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED = (
+RECOGNIZED, ACCEPTED, REJECTED, RETRACTED, ASSERTED, ENDED = (
     BeliefEvent.RECOGNIZED,
     BeliefEvent.ACCEPTED,
     BeliefEvent.REJECTED,
     BeliefEvent.RETRACTED,
     BeliefEvent.ASSERTED,
+    BeliefEvent.ENDED,
 )
 EVENTS = tuple(BeliefEvent)
 
@@ -219,7 +223,7 @@ class Event:
         )
 
 
-_SOURCE_KEYS = ("chronicle", "points", "gestalts", "tick", "fact_time", "reported_tick")
+_SOURCE_KEYS = ("chronicle", "points", "gestalts", "tick", "fact_time", "reported_tick", "ends")
 
 
 def _source_of(row: Mapping[str, Any]) -> Source | None:
@@ -249,6 +253,7 @@ class Belief:
     until: float | None = None
     end_reason: str | None = None
     valid_from: float | None = None  # when the fact started to hold, if the source says
+    valid_until: float | None = None  # when it stopped holding (a chronicle's ``ends``)
 
     def covers(self, time_s: float) -> bool:
         return self.since <= time_s and (self.until is None or time_s < self.until)
@@ -269,11 +274,14 @@ class History:
     def open(self, belief: Belief) -> None:
         self._periods.setdefault(belief.atom, []).append(belief)
 
-    def close(self, atom: Atom, time_s: float, reason: str | None) -> Belief | None:
+    def close(
+        self, atom: Atom, time_s: float, reason: str | None, valid_until: float | None = None
+    ) -> Belief | None:
         periods = self._periods.get(atom)
         if periods and periods[-1].until is None:
             periods[-1].until = time_s
             periods[-1].end_reason = reason
+            periods[-1].valid_until = valid_until
             return periods[-1]
         return None
 

@@ -18,7 +18,15 @@ from typing import Any
 
 from ddp.beliefbase.atoms import Atom, AtomError
 from ddp.beliefbase.base import BeliefBase, BeliefConflict
-from ddp.beliefbase.records import ACCEPTED, EVENTS, RECOGNIZED, REJECTED, Event, Source
+from ddp.beliefbase.records import (
+    ACCEPTED,
+    ENDED,
+    EVENTS,
+    RECOGNIZED,
+    REJECTED,
+    Event,
+    Source,
+)
 from ddp.beliefbase.solver import Limits
 from ddp.errors import InputError
 from ddp.tomlfile import read_text
@@ -160,6 +168,7 @@ def replay(
         return InputError(path, str(exc), line, 1)
 
     decided = {(e.fact, e.time) for e in events if e.event in (ACCEPTED, REJECTED)}
+    ended = {round(e.time, 6) for e in events if e.event == ENDED}  # as the run decided
     base = BeliefBase(rules, limits=limits)
     vocabulary: dict[Atom, None] = {}
     for index, event in enumerate(events):  # the arities first, each at its line
@@ -176,12 +185,29 @@ def replay(
         try:
             if event.event == RECOGNIZED and (event.fact, event.time) not in decided:
                 source = event.source or Source("chronicle")
+                if round(event.time, 6) not in ended:
+                    _apply_ends(base, event.time, source)
                 base.add_hypothesis(event.fact, event.time, source, source.detail.get("fact_time"))
             else:
                 base.apply_event(event)
         except (AtomError, BeliefConflict) as exc:
             raise located(index, exc) from None
     return base
+
+
+def _apply_ends(base: BeliefBase, time_s: float, source: Source) -> None:
+    """The durative facts a recognized line says its occurrence ends (``"ends"``)."""
+    ends = source.detail.get("ends")
+    if not isinstance(ends, list):
+        return
+    for end in ends:
+        if not isinstance(end, dict) or not isinstance(end.get("fact"), str):
+            continue
+        args = end.get("args")
+        until = end.get("time")
+        fact = Atom(end["fact"], tuple(str(a) for a in args or ()))
+        valid_until = float(until) if isinstance(until, int | float) else None
+        base.end(fact, time_s, source, valid_until, any_args=args is None)
 
 
 def load_run(

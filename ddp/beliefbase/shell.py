@@ -16,7 +16,7 @@ from typing import Any, Protocol
 from ddp.beliefbase.atoms import AtomError
 from ddp.beliefbase.base import BeliefBase
 from ddp.beliefbase.query import Command, Literal, QueryError, match_query, parse_line
-from ddp.beliefbase.records import Event, Source
+from ddp.beliefbase.records import Belief, Event, Source
 from ddp.beliefbase.signature import arity_text
 
 HELP = """\
@@ -27,6 +27,7 @@ Commands (a final '.' is optional; variables start with a capital letter, object
   at 24.0 why InRoom(rooma)      ... at a past time
   assert InCorridor.             an external fact, at the shell's current time
   retract InRoom(rooma).         stop believing an external or recognized fact
+  spans InRoom(X)   [spans]      when each matching fact was believed: start .. end
   facts   [at T facts]           everything believed
   events  [at T events]          the belief events so far
   goals / plan                   the mission's goals and current plan
@@ -155,6 +156,9 @@ class Shell:
             if not events:
                 return f"no: {atom} is not believed"
             return _events(events)
+        if kind == "spans":
+            pattern = str(command.literals[0]) if command.literals else None
+            return _spans(bb.spans(pattern)) or "no spans"
         if kind == "facts":
             atoms = bb.atoms(at)
             return "\n".join(map(str, atoms)) if atoms else "no facts"
@@ -181,7 +185,7 @@ class Shell:
         for atom in self.belief_base.history.atoms:
             names.add(atom.predicate)
             names.update(atom.args)
-        commands = ["why", "assert", "retract", "facts", "events", "goals", "plan", "help"]
+        commands = ["why", "assert", "retract", "spans", "facts", "events", "goals", "plan", "help"]
         return sorted(names) + commands + ["now", "quit", "at", "?-"]
 
 
@@ -191,6 +195,23 @@ def _answers(answers: list[dict[str, str]]) -> str:
     if answers == [{}]:
         return "true."
     return "\n".join(", ".join(f"{k} = {v}" for k, v in a.items()) for a in answers)
+
+
+def _spans(periods: list[Belief]) -> str:
+    """``InRoom(rooma)  28 s .. 61 s  (ended by LeftRoom; holds 24 s .. 60 s)``, one a line."""
+    lines = []
+    for p in periods:
+        until = "now" if p.until is None else f"{p.until:g} s"
+        text = f"{p.atom}  {p.since:g} s .. {until}"
+        notes = [p.end_reason] if p.end_reason else []
+        if p.valid_from is not None or p.valid_until is not None:
+            start = "?" if p.valid_from is None else f"{p.valid_from:g} s"
+            end = "" if p.valid_until is None else f"{p.valid_until:g} s"
+            if p.valid_until is None and p.until is not None:
+                end = "?"
+            notes.append(f"holds {start} .. {end or 'now'}")
+        lines.append(text + (f"  ({'; '.join(notes)})" if notes else ""))
+    return "\n".join(lines)
 
 
 def _events(events: list[Any]) -> str:

@@ -45,7 +45,15 @@ import numpy as np
 
 from ddp.beliefbase.atoms import Atom, AtomError
 from ddp.beliefbase.base import BeliefBase
-from ddp.beliefbase.records import ACCEPTED, ASSERTED, RECOGNIZED, RETRACTED, Event, Source
+from ddp.beliefbase.records import (
+    ACCEPTED,
+    ASSERTED,
+    ENDED,
+    RECOGNIZED,
+    RETRACTED,
+    Event,
+    Source,
+)
 from ddp.executive.executor import (
     FINAL_GOAL_STATUSES,
     Executor,
@@ -382,7 +390,7 @@ class Deliberation:
         tick = self.state.tick
         if event.event in (ASSERTED, ACCEPTED):
             rec.assert_fact(atom.predicate, atom.args, tick)
-        elif event.event == RETRACTED:
+        elif event.event in (RETRACTED, ENDED):
             rec.retract_fact(atom.predicate, atom.args, max(tick - 1, 0))
 
     # -- the executor's outputs ----------------------------------------------------------
@@ -427,13 +435,24 @@ class Deliberation:
         self._check_stop(time_s, state)
 
     def on_occurrence(self, occurrence: Any, state: Any) -> None:
-        """A recognized chronicle: a hypothesis for the belief base (its fact atom was
-        checked when the chronicle was loaded, so a parse error here is a bug)."""
+        """A recognized chronicle: first the durative facts it ends (``ends F at P``:
+        ``ended`` events, the executor sees them gone), then its fact as a hypothesis for
+        the belief base (its atom was checked when the chronicle was loaded, so a parse
+        error here is a bug)."""
         chronicles = getattr(self.recognition, "chronicles", None)
         source = Source.from_occurrence(occurrence, chronicles=chronicles)
         atom = Atom.parse(occurrence.fact_atom())
-        time_s = float(occurrence.reported_tick or occurrence.tick) * state.world.dt_s
-        events = self.belief_base.add_hypothesis(
+        dt_s = state.world.dt_s
+        time_s = float(occurrence.reported_tick or occurrence.tick) * dt_s
+        events: list[Event] = []
+        ends = getattr(self.recognition, "ends", None)
+        for end in ends(occurrence) if ends is not None else ():
+            # a durative fact's span ends (``ends F(args) at P``), before the own fact starts
+            fact = Atom(end.fact, end.args or ())
+            events += self.belief_base.end(
+                fact, time_s, source, round(end.tick * dt_s, 9), end.args is None
+            )
+        events += self.belief_base.add_hypothesis(
             atom, time_s, source, valid_from=occurrence.fact_time
         )
         self._changed(events)

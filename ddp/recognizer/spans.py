@@ -49,6 +49,35 @@ class FactSpan:
         }
 
 
+@dataclass(frozen=True)
+class FactEnd:
+    """What one occurrence ends: ``fact(args)`` (``args`` None: any arguments) at ``tick``
+    (the ending point's tick in the occurrence's witness)."""
+
+    fact: str
+    args: tuple[str, ...] | None
+    tick: int
+
+    def to_json(self, dt_s: float) -> dict:
+        """``{"fact", "args", "tick", "time"}`` (``args`` null: any), for a facts.jsonl line."""
+        args = None if self.args is None else list(self.args)
+        return {
+            "fact": self.fact,
+            "args": args,
+            "tick": self.tick,
+            "time": round(self.tick * dt_s, 9),
+        }
+
+
+def occurrence_ends(occurrence: Occurrence, chronicle: Chronicle) -> list[FactEnd]:
+    """The durative facts ``occurrence`` (of ``chronicle``) ends, its variables bound."""
+    out = []
+    for e in chronicle.ends:
+        args = tuple(occurrence.binding.get(a, a) for a in e.args) if e.args else None
+        out.append(FactEnd(e.fact, args, occurrence.points[e.point]))
+    return out
+
+
 def has_ends(chronicles: Iterable[Chronicle]) -> bool:
     """Whether some chronicle ends a durative fact."""
     return any(c.ends for c in chronicles)
@@ -109,9 +138,8 @@ def fact_spans(
             continue
         if o.fact in durative:
             starts.setdefault((o.fact, o.fact_args), []).append((o.fact_tick, o.tick, c.name))
-        for e in c.ends:
-            args = tuple(o.binding.get(a, a) for a in e.args) if e.args else None
-            ends.setdefault(e.fact, []).append((o.points[e.point], o.tick, c.name, args))
+        for e in occurrence_ends(o, c):
+            ends.setdefault(e.fact, []).append((e.tick, o.tick, c.name, e.args))
     out = []
     for (fact, args), found in starts.items():
         enders = sorted(

@@ -61,12 +61,22 @@ class RecognitionHook:
     def on_finish(self, state: Any) -> None:
         self._emit(self.recognizer.finish(), state)
 
+    def ends(self, occurrence: Any) -> list[Any]:
+        """The durative facts the occurrence ends (``FactEnd``s; none for most chronicles)."""
+        from ddp.recognizer.spans import occurrence_ends
+
+        chronicle = self.chronicles[occurrence.chronicle]
+        return occurrence_ends(occurrence, chronicle) if chronicle.ends else []
+
     def _emit(self, occurrences: list[Any], state: Any) -> None:
         for occ in occurrences:
             self.occurrences.append(occ)
             event = occurrence_event(occ)
             if occ.reported_tick is not None:
                 event["time"] = occ.reported_tick * self.dt_s
+            ends = self.ends(occ)
+            if ends:  # only chronicles with ``ends``: what the occurrence ends, for replays
+                event["ends"] = [e.to_json(self.dt_s) for e in ends]
             state.emit(event)
             for listen in self.listeners:
                 listen(occ, state)
