@@ -8,7 +8,7 @@ as Parquet, and measures with the chronicles of ``benchmarks/chronicles/``:
 (a) offline replay of the log (read the file, qualitative extraction, grounding, solving),
     after a warm-up run so imports and start-up are excluded — target <= 1.0 s per hour;
 (b) the same on a log four times as long — target <= 4.4x (linear);
-(c) online recognition, each ``push`` timed — mean <= 20 us, p99 <= 2 ms per tick;
+(c) online recognition, each ``push`` timed — mean <= 5 us, p99 <= 2 ms per tick;
 (d) online memory sampled every simulated 30 minutes over the long log — flat.
 
 It also compares the occurrences found with the episodes the generator staged, and the
@@ -69,13 +69,13 @@ def offline_seconds(path: Path, repeats: int) -> tuple[list[float], list[float],
     return times, cpu, occs
 
 
-def online_run(path: Path, use_tracemalloc: bool) -> dict:
+def online_run(path: Path, use_tracemalloc: bool, solver: str = "clingo") -> dict:
     """Push every tick of the log, timing each push; sample memory every 30 simulated min
     (every eighth of the log if it is shorter than four hours)."""
     log = read_log(path)
     chrons = load_chronicles(CHRONICLES)
     rows = np.column_stack([log.values(s) for s in log.signals])
-    rec = OnlineRecognizer(chrons, signals=log.signals, dt_s=log.dt_s)
+    rec = OnlineRecognizer(chrons, signals=log.signals, dt_s=log.dt_s, solver=solver)
     n = len(rows)
     every = min(HALF_HOUR_TICKS, max(1, n // 8))
     cost = np.empty(n, dtype=np.int64)
@@ -137,6 +137,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--quick", action="store_true", help="6-minute base log, one repeat")
     ap.add_argument("--tracemalloc", action="store_true", help="trace Python memory online")
+    ap.add_argument(
+        "--solver",
+        choices=("clingo", "sweep"),
+        default="clingo",
+        help="who decides the online windows (OnlineRecognizer's solver)",
+    )
     args = ap.parse_args(argv)
     hours = 0.1 if args.quick else args.hours
     repeats = 1 if args.quick else 3
@@ -157,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
 
         t1, c1, occs = offline_seconds(base, repeats)
         t4, c4, occs4 = offline_seconds(long_, repeats)
-        online = online_run(long_, args.tracemalloc)
+        online = online_run(long_, args.tracemalloc, args.solver)
 
     ticks = len(frame)
     one, four = min(t1), min(t4)
@@ -190,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         four / one <= 4.4,
     )
     row("    CPU time, 4x log", f"{min(c4):.3f} s = {min(c4) / min(c1):.2f}x", "", None)
-    row("(c) online mean / tick", f"{mean_us:.1f} us", "<= 20 us", mean_us <= 20)
+    row("(c) online mean / tick", f"{mean_us:.1f} us", "<= 5 us", mean_us <= 5)
     row("    CPU time / tick (loop)", f"{online['cpu_per_tick'] * 1e6:.1f} us", "", None)
     row("(c) online p99 / tick", f"{p99_us:.1f} us", "<= 2000 us", p99_us <= 2000)
     row("(c) online max / tick", f"{max_us / 1000:.1f} ms", "", None)

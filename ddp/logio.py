@@ -69,12 +69,16 @@ def read_log(path: str | Path) -> ActivationLog:
             path, f"unknown log format '{suffix}' (expected one of {', '.join(SUFFIXES)})"
         )
     import polars as pl
-    import pyarrow as pa
     from polars.exceptions import PanicException
 
+    errors: tuple[type[Exception], ...] = (pl.exceptions.PolarsError, OSError, UnicodeDecodeError)
+    if suffix in IPC_SUFFIXES:  # read through pyarrow (imported only then: start-up)
+        import pyarrow as pa
+
+        errors += (pa.ArrowException,)
     try:
         frame = _read_frame(path, suffix)
-    except (pl.exceptions.PolarsError, pa.ArrowException, OSError, UnicodeDecodeError) as exc:
+    except errors as exc:
         # a corrupt or foreign file (what the readers raise for it): bad input
         raise InputError(path, f"cannot read {suffix[1:]} log: {_first_line(exc)}") from None
     except PanicException as exc:  # the Rust reader gave up on a corrupt file

@@ -19,7 +19,8 @@ HEADER = """\
 %   clingo program.lp facts.lp
 % The answer lists occurrence(Chronicle, Binding, Tick) and
 % witness(Chronicle, Binding, Tick, PointIndex, PointTick); Binding is u for a chronicle
-% without variables, b(...) with the values of its variables otherwise.
+% without variables, b(...) with the values of its variables otherwise. Chronicles with
+% alternatives (or) and over chronicles (occurs) included: the same answer as ddp replay.
 """
 
 

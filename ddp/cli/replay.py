@@ -16,6 +16,8 @@ import click
 
 from ddp.cli._options import log_and_chronicles, parallel_options
 
+_GLOB_CHARS = frozenset("*?[")  # as ddp.sweep.replay.GLOB_CHARS (not imported: start-up)
+
 
 def resolve_log(log: str, facts_file: str | None) -> tuple[Path, Path | None]:
     """The log file and the facts file: a run directory gives its ``activations.parquet``
@@ -31,8 +33,8 @@ def resolve_log(log: str, facts_file: str | None) -> tuple[Path, Path | None]:
 
 def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
     """Fact intervals from belief events: an atom holds from the tick it was asserted or
-    accepted, up to the tick before it was retracted (as the live loop tells the online
-    recognizer). Other lines and events are skipped."""
+    accepted, up to the tick before it was retracted or ended (as the live loop tells the
+    online recognizer). Other lines and events are skipped."""
     from ddp.beliefbase.atoms import Atom
     from ddp.beliefbase.records import BeliefEvent
     from ddp.beliefbase.runlog import fact_events
@@ -46,7 +48,7 @@ def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
         key = (atom.predicate, tuple(atom.args))
         if event.event in (BeliefEvent.ASSERTED, BeliefEvent.ACCEPTED):
             opened.setdefault(key, tick)
-        elif event.event == BeliefEvent.RETRACTED and key in opened:
+        elif event.event in (BeliefEvent.RETRACTED, BeliefEvent.ENDED) and key in opened:
             start = opened.pop(key)
             out.append(FactInterval(*key, start, max(tick - 1, start)))
     out += [FactInterval(*key, start, None) for key, start in opened.items()]
@@ -105,12 +107,10 @@ def replay(
     log's path first ({"log", "chronicle", ...}), log by log in sorted order; the same
     results as one log at a time.
     """
-    from ddp.sweep.replay import GLOB_CHARS
-
-    if GLOB_CHARS & set(log) or workers is not None or ray_address is not None:
+    if _GLOB_CHARS & set(log) or workers is not None or ray_address is not None:
         return _batch(log, chronicle_files, facts_file, online, plot_path, workers, ray_address)
     from ddp.logio import read_log
-    from ddp.recognizer import load_chronicles
+    from ddp.recognizer.language import load_chronicles
     from ddp.recognizer.matching import check_signals
 
     chronicles = load_chronicles(chronicle_files)
@@ -191,13 +191,13 @@ def _batch(
 
 
 def _offline(activation_log, chronicles, facts=()) -> list:
-    from rich.console import Console
+    from ddp.recognizer.matching import recognize
 
-    from ddp.recognizer import recognize
-
-    console = Console(stderr=True)
     if not (sys.stderr.isatty() and activation_log.n_ticks > 100_000):
         return recognize(activation_log, chronicles, facts)
+    from rich.console import Console
+
+    console = Console(stderr=True)
     with console.status(
         f"recognizing {len(chronicles)} chronicles on {activation_log.n_ticks} ticks"
     ):

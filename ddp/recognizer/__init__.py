@@ -7,28 +7,43 @@ decides) and ``online`` (tick by tick) -> ``plot``.
 
 from __future__ import annotations
 
-from ddp.recognizer.language import (
-    Chronicle,
-    ChronicleSet,
-    SignalParams,
-    load_chronicles,
-    parse_text,
-)
-from ddp.recognizer.matching import recognize
-from ddp.recognizer.occurrence import FactInterval, Occurrence
-from ddp.recognizer.online import OnlineRecognizer
-from ddp.recognizer.spans import FactSpan, fact_spans
+from typing import TYPE_CHECKING, Any
 
-__all__ = [
-    "Chronicle",
-    "ChronicleSet",
-    "FactInterval",
-    "FactSpan",
-    "Occurrence",
-    "OnlineRecognizer",
-    "SignalParams",
-    "load_chronicles",
-    "parse_text",
-    "fact_spans",
-    "recognize",
-]
+# imported when first used, so that ``ddp replay`` loads only what it runs (start-up)
+_LAZY = {
+    "Chronicle": "ddp.recognizer.language",
+    "ChronicleSet": "ddp.recognizer.language",
+    "SignalParams": "ddp.recognizer.language",
+    "load_chronicles": "ddp.recognizer.language",
+    "parse_text": "ddp.recognizer.language",
+    "recognize": "ddp.recognizer.matching",
+    "FactInterval": "ddp.recognizer.occurrence",
+    "Occurrence": "ddp.recognizer.occurrence",
+    "OnlineRecognizer": "ddp.recognizer.online",
+    "FactSpan": "ddp.recognizer.spans",
+    "fact_spans": "ddp.recognizer.spans",
+}
+
+if TYPE_CHECKING:
+    from ddp.recognizer.language import (  # noqa: F401
+        Chronicle,
+        ChronicleSet,
+        SignalParams,
+        load_chronicles,
+        parse_text,
+    )
+    from ddp.recognizer.matching import recognize  # noqa: F401
+    from ddp.recognizer.occurrence import FactInterval, Occurrence  # noqa: F401
+    from ddp.recognizer.online import OnlineRecognizer  # noqa: F401
+    from ddp.recognizer.spans import FactSpan, fact_spans  # noqa: F401
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'ddp.recognizer' has no attribute {name!r}")
+
+
+__all__ = sorted(_LAZY)

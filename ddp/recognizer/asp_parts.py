@@ -22,15 +22,16 @@ for every step.
 from __future__ import annotations
 
 import atexit
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from clingo import Number, SymbolType, ast
+from clingo import Number, ast
 
 ASP_DIR = Path(__file__).with_name("asp")
-FILES = ("qualitative.lp", "chronicles.lp", "step.lp")
+FILES = ("qualitative.lp", "chronicles.lp", "step.lp", "merge.lp")
 
 _NOWHERE = ast.Location(ast.Position("<ddp>", 1, 1), ast.Position("<ddp>", 1, 1))
 
@@ -98,17 +99,19 @@ def parts() -> dict[str, Part]:
     }
 
 
-class _Substitute(ast.Transformer):
-    """Part parameters (constants in the part's rules) replaced by the instance's arguments."""
-
-    def __init__(self, arguments: dict[str, ast.AST]) -> None:
-        self.arguments = arguments
-
-    def visit_SymbolicTerm(self, node: ast.AST) -> ast.AST:  # noqa: N802 (clingo's naming)
-        symbol = node.symbol
-        if symbol.type == SymbolType.Function and not symbol.arguments and symbol.positive:
-            return self.arguments.get(symbol.name, node)
-        return node
+def _substituted(part: Part, arguments: Sequence[ast.AST]) -> tuple[ast.AST, ...]:
+    """The part's statements with its parameters (constants in its rules) replaced by the
+    arguments: on the printed rules, parsed again by clingo (some 25 times faster than a
+    Python ``ast.Transformer`` over them, which mattered for the start-up of ``ddp
+    replay``). A parameter is a bare constant: not part of a longer name, not a
+    function's name (``k(``), not in a string (the ``.lp`` files have none)."""
+    values = {p: str(a) for p, a in zip(part.parameters, arguments, strict=True)}
+    names = "|".join(re.escape(p) for p in part.parameters)
+    constant = re.compile(rf'(?<![\w"])({names})(?![\w("])')
+    text = "\n".join(constant.sub(lambda m: values[m.group(1)], str(s)) for s in part.statements)
+    parsed: list[ast.AST] = []
+    ast.parse_string(text, parsed.append)
+    return tuple(s for s in parsed if s.ast_type != ast.ASTType.Program)
 
 
 _INSTANCES: dict[tuple[str, tuple[str, ...]], tuple[ast.AST, ...]] = {}
@@ -134,8 +137,7 @@ def statements(name: str, arguments: Sequence[ast.AST] = ()) -> tuple[ast.AST, .
     key = (name, tuple(str(a) for a in arguments))
     hit = _INSTANCES.get(key)
     if hit is None:
-        sub = _Substitute(dict(zip(part.parameters, arguments, strict=True)))
-        hit = _INSTANCES[key] = tuple(sub(s) for s in part.statements)
+        hit = _INSTANCES[key] = _substituted(part, arguments)
     return hit
 
 

@@ -22,7 +22,7 @@ from functools import cached_property
 
 from ddp.recognizer import asp_parts
 from ddp.recognizer.asp_parts import Instance, number, variable
-from ddp.recognizer.language import Chronicle, ChronicleSet
+from ddp.recognizer.language import Chronicle, ChronicleSet, occurs_predicate
 from ddp.recognizer.qualitative import TickParams
 
 # The interval families (program parts of asp/qualitative.lp), in the order they are loaded.
@@ -108,8 +108,38 @@ class Program:
         return max((len(c.points) for c in self.chronicles), default=1) - 1
 
     def text(self, unrolled: bool = True) -> str:
-        """The program as text, all in ``base``: run it with the facts of ``ddp qa --asp``."""
-        return asp_parts.text(self.parts(unrolled)) + "\n" + self.generated(indexed=unrolled)
+        """The program as text, all in ``base``: run it with the facts of ``ddp qa --asp``.
+
+        For plain clingo it also has what ddp does in Python: with alternatives, the part
+        ``merge`` (``asp/merge.lp``: the variants' pieces merged into ``occurrence`` and
+        ``witness``) and ``dated``; with ``occurs NAME``, the rules that make NAME's
+        occurrences the one-tick fact intervals ``occurs NAME`` (:meth:`plain_rules`)."""
+        instances = self.parts(unrolled)
+        if any(c.variants for c in self.chronicles):
+            instances.append(("merge", ()))
+        text = asp_parts.text(instances) + "\n" + self.generated(indexed=unrolled)
+        return text + self.plain_rules()
+
+    def plain_rules(self) -> str:
+        """``dated(C, P)`` for the chronicles with alternatives, and for every chronicle
+        an ``occurs NAME`` names, ``fint(occ(NAME, R), "occurs NAME", (), R, R)`` at each of
+        its recognition ticks ``R`` (the layers ddp recognizes in turn, in one program)."""
+        lines = []
+        for c in self.chronicles:
+            if c.variants:
+                dated = c.points.index(c.chronicle.dated_at)
+                lines.append(f"dated({q(c.name)}, {dated}).   % {c.chronicle.dated_at}")
+        named = {h.occurs for c in self.chronicles for h in c.chronicle.occurs}
+        for c in self.chronicles:
+            if c.name in named:
+                pred = q(occurs_predicate(c.name))
+                lines.append(
+                    f"fint(occ({q(c.name)}, R), {pred}, (), R, R) :- occurrence({q(c.name)}, _, R)."
+                )
+        if not lines:
+            return ""
+        head = "% --- for plain clingo: what ddp does in Python (dates of merged variants, occurs)"
+        return "\n".join([head, *lines]) + "\n"
 
     @cached_property
     def absences(self) -> dict[str, frozenset[str]]:
@@ -196,8 +226,8 @@ def reduce_gestalts(
     return unary, pair
 
 
-_FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
-_FAMILY_ORDER.update({"nh": 3, "nl": 3, "nr": 3, "nf": 3})
+FAMILY_ORDER = {"rl": 0, "rh": 0, "fh": 0, "fl": 0, "rs": 1, "fs": 1, "h": 2, "l": 2}
+FAMILY_ORDER.update({"nh": 3, "nl": 3, "nr": 3, "nf": 3})
 # The unary kinds whose interval ids a pair key (signal, key) is read from.
 KEY_OF = {
     "h": "h",
@@ -295,7 +325,7 @@ def _compile_conjunctive(
     indexed: dict[str, str] = {}  # family -> its indexed(...) or indexed_fact(...) fact
     families: set[str] = set()
     for k, p in enumerate(c.points):
-        conds = sorted(unary[k], key=lambda sk: _FAMILY_ORDER[sk[1]])
+        conds = sorted(unary[k], key=lambda sk: FAMILY_ORDER[sk[1]])
         fams = [f"{kind}({q(used[s].name)})" for s, kind in conds]
         index_facts = [f"indexed({fam})." for fam in fams]
         families.update(kind for _, kind in conds)

@@ -303,7 +303,38 @@ def _parser():
     from lark import Lark
 
     grammar = (Path(__file__).with_name("chronicle.lark")).read_text()
-    return Lark(grammar, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+    return Lark(
+        grammar,
+        parser="lalr",
+        propagate_positions=True,
+        maybe_placeholders=False,
+        cache=_parser_cache(),
+    )
+
+
+def _parser_cache() -> str | bool:
+    """Where lark keeps the grammar's LALR tables between runs (most of ``ddp replay``'s
+    parsing start-up): a file in a directory of the system's temporary directory that only
+    this user can write, since lark unpickles it (its own default is a predictable name in
+    the shared temporary directory). False (no cache) when there is no such directory.
+    lark checks the file against the grammar, its options and versions."""
+    import os
+    import tempfile
+
+    getuid = getattr(os, "getuid", None)
+    if getuid is None:
+        return False
+    folder = Path(tempfile.gettempdir()) / f"ddp-cache-{getuid()}"
+    try:
+        folder.mkdir(mode=0o700, exist_ok=True)
+        info = folder.lstat()
+    except OSError:
+        return False
+    if not folder.is_dir() or folder.is_symlink() or info.st_uid != getuid():
+        return False
+    if info.st_mode & 0o022:  # others could write into it
+        return False
+    return str(folder / "chronicle-grammar.lark-cache")
 
 
 _EXPECTED_NAMES = {

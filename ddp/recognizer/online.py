@@ -2,14 +2,17 @@
 
 Per tick the recognizer only compares each channel's value with its thresholds (a few
 numpy operations on the whole row); the running max/min that decide edges is folded in a
-block of rows at a time. It calls clingo only when something qualitative happens (a valid
-run closes, a raw run becomes long enough to be valid, which may complete an edge, or a
-belief-base fact is asserted or retracted) and a relaxation of the chronicle checked in
-Python (each point in its own runs and edges, before the next point, in the ones they
-share) says an occurrence may start where the event can change things. Each call grounds the program on the retained intervals, with the open runs
-assumed to go on for a look-ahead; an occurrence at tick ``t`` becomes certain at
-``t + D - 1`` (``D``: the chronicle's largest minimum duration) unless another event
-comes first, in which case it is recomputed. Runs, edges and fact intervals that no
+block of rows at a time. It runs the chronicles' program only when something qualitative
+happens (a valid run closes, a raw run becomes long enough to be valid, which may complete
+an edge, or a belief-base fact is asserted or retracted) and a relaxation of the chronicle
+checked in Python (each point in its own runs and edges, before the next point, in the
+ones they share) says an occurrence may start where the event can change things. Each
+call decides the program on the retained intervals, with the open runs assumed to go on
+for a look-ahead: by clingo (the default), or with ``solver="sweep"`` by
+:mod:`ddp.recognizer.sweep` (the program's sweep evaluated in Python, tested to give
+clingo's answer on the same facts; about five times cheaper per tick). An
+occurrence at tick ``t`` becomes certain at ``t + D - 1`` (``D``: the chronicle's largest
+minimum duration) unless another event comes first, in which case it is recomputed. Runs, edges and fact intervals that no
 assignment with a recognition point still to decide can use are forgotten
 (:mod:`ddp.recognizer.retention`, ``docs/asp-encoding.md``).
 """
@@ -21,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ddp.recognizer import sweep
 from ddp.recognizer.compiler import Program, compile_chronicles, reduce_gestalts
 from ddp.recognizer.language import ChronicleSet, occurs_delays, occurs_layers, occurs_predicate
 from ddp.recognizer.matching import (
@@ -35,6 +39,9 @@ from ddp.recognizer.qualitative import H, L, M
 from ddp.recognizer.retention import INF, Structure, Track, thresholds
 
 _NEVER = np.iinfo(np.int64).max
+# What decides a window: ``sweep`` (the ASP program's sweep in Python, ddp.recognizer.sweep:
+# the same answer, some 100 times faster on a window) or ``clingo`` (the ASP program).
+SOLVERS = ("sweep", "clingo")
 FORGET_EVERY = 100  # ticks between retention passes (keeping more a little longer is exact)
 BLOCK = 256  # ticks whose rows are kept before the running max is brought up to date
 
@@ -175,7 +182,11 @@ def _before(
 
 
 class OnlineRecognizer:
-    """Feed one row per tick with :meth:`push`; get the occurrences that became certain."""
+    """Feed one row per tick with :meth:`push`; get the occurrences that became certain.
+
+    ``solver`` decides the windows: ``"clingo"`` (default) or ``"sweep"``
+    (:mod:`ddp.recognizer.sweep`); both give the same occurrences. ``horizon_s`` caps what is kept by age.
+    """
 
     def __init__(
         self,
@@ -183,13 +194,17 @@ class OnlineRecognizer:
         signals: Sequence[str],
         dt_s: float,
         horizon_s: float | None = None,
+        solver: str = "clingo",
         _delays: dict[str, int] | None = None,
     ) -> None:
+        if solver not in SOLVERS:
+            raise ValueError(f"solver must be one of {', '.join(SOLVERS)}, not {solver!r}")
+        self.solver = solver
         signals = list(signals)
         check_signals(chronicles, signals)
         layers = [chronicles] if _delays is not None else occurs_layers(chronicles, False)
         if len(layers) > 1:  # ``occurs NAME at P``: one recognizer per layer, chained
-            self._layered(chronicles, layers, signals, dt_s, horizon_s)
+            self._layered(chronicles, layers, signals, dt_s, horizon_s, solver)
             return
         self.signals = signals
         self._n_signals = len(signals)
@@ -279,6 +294,7 @@ class OnlineRecognizer:
         signals: list[str],
         dt_s: float,
         horizon_s: float | None,
+        solver: str,
     ) -> None:
         """Chronicles with ``occurs NAME at P`` (extension): a recognizer per layer
         (:func:`~ddp.recognizer.language.occurs_layers`); each row goes through them in
@@ -295,7 +311,8 @@ class OnlineRecognizer:
         self.calls = 0
         delays = occurs_delays(chronicles, dt_s)
         self._layers = [
-            OnlineRecognizer(layer, signals, dt_s, horizon_s, _delays=delays) for layer in layers
+            OnlineRecognizer(layer, signals, dt_s, horizon_s, solver, _delays=delays)
+            for layer in layers
         ]
         # per layer: the chronicles of earlier layers it names, and its later layers' users
         self._wanted = [{h.occurs for c in layer for h in c.occurs} for layer in layers]
@@ -376,7 +393,7 @@ class OnlineRecognizer:
             )
         i = self._i
         buf = self._block_rows[i]
-        row.take(self._cols2, out=buf)
+        row.take(self._cols2, out=buf, mode="wrap")  # valid indices; "raise" buffers `out`
         np.multiply(buf, self._sign, out=buf)
         flags = self._level_flags
         np.greater_equal(buf, self._thr, out=flags)
@@ -605,7 +622,7 @@ class OnlineRecognizer:
         alternatives.)
 
         A relaxation of the chronicle (bounds between other points are left out), so when
-        it fails no assignment exists and clingo need not be asked. Sweeps back from the
+        it fails no assignment exists and the program need not run. Sweeps back from the
         recognition point: the ticks point ``k`` may take are those of its conditions
         before some tick point ``k + 1`` may take in the same shared runs and edges.
         """
@@ -688,20 +705,21 @@ class OnlineRecognizer:
         )
 
     def _recognize(self, parts: list[_Part], t: int, final: bool) -> list[Occurrence]:
-        """One clingo call for the chronicles ``parts`` (their rules share one grounding)."""
+        """One call for the chronicles ``parts`` (one program for them all)."""
         if not parts:
             return []
         program, names = self._joint_program(parts)
         horizon = t if final else t + self._lookahead
         uses_facts = any(p.uses_facts for p in parts)
-        text = qualitative_facts(
-            self._channel_facts(horizon, names),
-            horizon + 1,
-            self._fact_intervals(horizon) if uses_facts else (),
-            program.absences,
-        )
+        chans = self._channel_facts(horizon, names)
+        facts = list(self._fact_intervals(horizon)) if uses_facts else []
         self.calls += 1
-        occs = to_occurrences(program, solve(program, text, unrolled=False), self.dt_s)
+        if self.solver == "sweep":
+            found = sweep.matches(program, chans, horizon + 1, facts)
+        else:
+            text = qualitative_facts(chans, horizon + 1, facts, program.absences)
+            found = solve(program, text, unrolled=False)
+        occs = to_occurrences(program, found, self.dt_s)
         called = {p.name: p for p in parts}
         for key in [k for k in self._pending if k[0] in called]:
             del self._pending[key]

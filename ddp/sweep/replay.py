@@ -50,6 +50,7 @@ class _Replayed:
     log: str
     occurrences: tuple[dict, ...] = ()
     error: tuple[Any, ...] | None = None  # InputError's fields
+    spans: tuple[dict, ...] = ()  # ``{"span": …}`` objects, when a chronicle has ``ends``
 
 
 @lru_cache(maxsize=8)
@@ -62,14 +63,22 @@ def _chronicles(files: tuple[str, ...]) -> Any:
 def replay_one(item: tuple[str, tuple[str, ...]]) -> _Replayed:
     """One log (``item``: the log and the chronicle files), as ``ddp replay LOG``."""
     from ddp.logio import read_log
-    from ddp.recognizer import recognize
+    from ddp.recognizer.matching import recognize
+    from ddp.recognizer.spans import fact_spans, has_ends
 
     log, files = item
     try:
-        occurrences = recognize(read_log(log), _chronicles(files))
+        chronicles = _chronicles(files)
+        activation_log = read_log(log)
+        occurrences = recognize(activation_log, chronicles)
     except InputError as exc:
         return _Replayed(log, error=(exc.path, exc.message, exc.line, exc.col, exc.column))
-    return _Replayed(log, tuple(o.to_json() for o in occurrences))
+    spans: tuple[dict, ...] = ()
+    if has_ends(chronicles):
+        time0 = float(activation_log.frame.get_column("time")[0])
+        dt_s = activation_log.dt_s
+        spans = tuple(s.to_json(dt_s, time0) for s in fact_spans(occurrences, chronicles))
+    return _Replayed(log, tuple(o.to_json() for o in occurrences), spans=spans)
 
 
 def engine_for(workers: int, ray: bool | str | None) -> Engine:
@@ -89,7 +98,8 @@ def replay_many(
     """Recognize the chronicles offline on every log in ``paths``; one JSON-able dict per
     occurrence, ``{"log": PATH, **occurrence.to_json()}`` (``ddp replay --json``'s object
     with its log's path first), log by log in the order of ``paths``, each log's as
-    :func:`ddp.recognizer.recognize` gives them. ``workers`` processes (1: in this
+    :func:`ddp.recognizer.recognize` gives them, then (when a chronicle has ``ends``) one
+    ``{"log": PATH, "span": …}`` per durative fact span, as ``ddp replay --json`` prints. ``workers`` processes (1: in this
     process), or Ray (``ray``: True for a local one, or a cluster's address). The
     chronicle files are checked before any log is read; a log that cannot be read (or
     lacks a chronicle's signal) raises its :class:`InputError` at its turn, after the
@@ -117,5 +127,7 @@ def replay_many(
                     raise InputError(path, message, line, col, column)
                 for occurrence in replayed.occurrences:
                     yield {"log": replayed.log, **occurrence}
+                for span in replayed.spans:
+                    yield {"log": replayed.log, **span}
     finally:
         stream.close()  # the pool or Ray is shut down, also when the caller stops early

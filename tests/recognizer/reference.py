@@ -59,6 +59,9 @@ class Chron:
     lower: tuple[tuple[int, int, int], ...] = ()  # (i, j, D): t_j - t_i >= D ticks
     # alternatives (extension): (i, j, ((kind, signal), ...)): at least one item holds
     choices: tuple[tuple[int, int, tuple[tuple[str, str], ...]], ...] = ()
+    # durative facts (extension): (fact, point index or None: the recognition point) for
+    # ``ends FACT at P``, any arguments
+    ends: tuple[tuple[str, int | None], ...] = ()
 
     @property
     def signals(self) -> list[str]:
@@ -595,6 +598,9 @@ def render(
         for pred, args, point in c.holds:
             at = "" if point is None else f" at {c.points[point]}"
             lines.append(f"  holds {pred}({', '.join(args)}){at}")
+        for fact, point in c.ends:
+            at = "" if point is None else f" at {c.points[point]}"
+            lines.append(f"  ends {fact}{at}")
         if c.fact_point is not None or c.fact is not None or c.fact_args:
             fact = c.fact or c.name
             if c.fact_args:
@@ -641,3 +647,51 @@ def render_occurs(
     assert text.endswith("end\n")
     at = "" if point is None else f" at {outer.points[point]}"
     return text[: -len("end\n")] + f"  occurs {inner.name}{at}\nend\n"
+
+
+# ---------------------------------------------------------------------------------------
+# Durative facts (extension): ``ends FACT at P``
+# ---------------------------------------------------------------------------------------
+
+
+def spans(
+    data: Mapping[str, Sequence[float]], params: Mapping[str, Params], chrons: Sequence[Chron]
+) -> list[tuple[str, int, int | None]]:
+    """``(fact, start tick, end tick or None)`` of every durative fact, sorted.
+
+    Starts: the fact ticks of the occurrences of the chronicles whose fact it is. Ends: for
+    an occurrence at ``r`` of a chronicle with ``ends FACT at Q``, the largest tick ``Q``
+    takes over the assignments with the recognition point at ``r`` (the latest one's, as
+    the brute force dates a fact point; only for chronicles without alternatives, where
+    that is the witness's). Then the ticks in order, each tick's ends before its starts: an
+    end while a span is open and after its start closes it there, a start while none is
+    open opens one.
+    """
+    from dataclasses import replace
+
+    durative = {fact for c in chrons for fact, _ in c.ends}
+    out = []
+    for fact in sorted(durative):
+        starts = {
+            o.fact_tick
+            for c in chrons
+            if (c.fact or c.name) == fact
+            for o in recognize(data, params, c)
+        }
+        ends = set()
+        for c in chrons:
+            for name, point in c.ends:
+                if name == fact:
+                    dated = replace(c, fact_point=c.n if point is None else point)
+                    ends |= {o.fact_tick for o in recognize(data, params, dated)}
+        opened = None
+        last = max([*starts, *ends], default=-1)
+        for tick in range(last + 1):
+            if opened is not None and tick in ends and tick > opened:
+                out.append((fact, opened, tick))
+                opened = None
+            if opened is None and tick in starts:
+                opened = tick
+        if opened is not None:
+            out.append((fact, opened, None))
+    return sorted(out, key=lambda s: (s[0], s[1]))

@@ -192,11 +192,12 @@ def load_text(text: str):
         return load_chronicles([path])
 
 
-def run_online(chronicles, case: Case) -> list:
-    """Push the case tick by tick, then finish; every occurrence reported, in order."""
+def run_online(chronicles, case: Case, solver: str = "sweep") -> list:
+    """Push the case tick by tick, then finish; every occurrence reported, in order.
+    ``solver``: what decides the recognizer's windows (``OnlineRecognizer(solver=...)``)."""
     from ddp.recognizer import OnlineRecognizer
 
-    rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s)
+    rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s, solver=solver)
     rows = np.column_stack([case.data[s] for s in case.signals])
     out = []
     for i in range(case.n_ticks):

@@ -131,7 +131,7 @@ def test_located_errors(tmp_path, capsys, text, where, message):
     assert f"{path}:{where}: " in err and message in err and "Traceback" not in err
 
 
-def test_compile_shows_each_variant_and_plain_clingo_gives_its_pieces(tmp_path):
+def test_compile_shows_each_variant_and_plain_clingo_merges_them(tmp_path):
     import clingo
 
     from ddp.recognizer.compiler import compile_chronicles
@@ -152,7 +152,11 @@ def test_compile_shows_each_variant_and_plain_clingo_gives_its_pieces(tmp_path):
     ctl.solve(on_model=lambda m: shown.extend(str(s) for s in m.symbols(shown=True)))
     pieces = sorted(s for s in shown if s.startswith("vpiece"))
     assert pieces == ['vpiece("E",1,u,5,9)', 'vpiece("E",2,u,8,12)']
-    assert not [s for s in shown if s.startswith("occurrence")]
+    # merged by asp/merge.lp: one occurrence at 5 (R = 5..12), as recognize gives it
+    assert [s for s in shown if s.startswith("occurrence")] == ['occurrence("E",u,5)']
+    [o] = recognize(log, chronicles)
+    witness = sorted(s for s in shown if s.startswith("witness"))
+    assert witness == [f'witness("E",u,5,{i},{o.points[p]})' for i, p in enumerate(("a", "t"))]
 
 
 def test_explain_takes_the_variants_in_turn():

@@ -32,7 +32,13 @@ def fig3():
 
 def test_the_lp_files_are_the_parts_the_compiler_names():
     found = {name: part.parameters for name, part in parts().items()}
-    assert found == {"base": (), **dict.fromkeys(FAMILIES, ()), "index": (), "step": ("k", "j")}
+    assert found == {
+        "base": (),
+        **dict.fromkeys(FAMILIES, ()),
+        "index": (),
+        "step": ("k", "j"),
+        "merge": (),  # for plain clingo only (ddp compile's output)
+    }
     assert all(part.statements for part in parts().values())
 
 

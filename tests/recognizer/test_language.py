@@ -193,3 +193,22 @@ def test_a_file_without_a_chronicle_is_an_error(tmp_path):
     with pytest.raises(InputError) as info:
         load_chronicles([empty])
     assert str(info.value).startswith(f"{empty}:1:1: no chronicle in this file")
+
+
+def test_the_parser_cache_is_only_kept_where_others_cannot_write(tmp_path, monkeypatch):
+    import os
+    import tempfile
+
+    from ddp.recognizer.language import _parser_cache
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    folder = tmp_path / f"ddp-cache-{os.getuid()}"
+    assert _parser_cache() == str(folder / "chronicle-grammar.lark-cache")
+    assert folder.stat().st_mode & 0o077 == 0
+    folder.chmod(0o777)  # writable by others: lark would unpickle what they put there
+    assert _parser_cache() is False
+    folder.rmdir()
+    other = tmp_path / "elsewhere"
+    other.mkdir(mode=0o700)
+    folder.symlink_to(other)  # a link, whoever made it
+    assert _parser_cache() is False

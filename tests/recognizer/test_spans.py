@@ -214,3 +214,26 @@ def test_online_occurrences_give_the_same_spans():
                 rec.retract_fact(f.predicate, f.args, i)
     found += rec.finish()
     assert fact_spans(found, cs) == fact_spans(recognize(data, cs, FACTS), cs)
+
+
+def test_batch_replay_prints_each_logs_spans(tmp_path, capsys):
+    # two logs: the one above, and the same with Y flat (Leave never occurs: both open)
+    chr_file = tmp_path / "inroom.chr"
+    chr_file.write_text(ENTER + LEAVE)
+    a, b = tmp_path / "logs" / "a.parquet", tmp_path / "logs" / "b.parquet"
+    a.parent.mkdir()
+    frame().write_parquet(a)
+    frame().with_columns(pl.lit(0.0).alias("Y")).write_parquet(b)
+    assert main(["replay", str(tmp_path / "logs" / "*.parquet"), "-c", str(chr_file)]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    spans = [
+        (x["log"], x["span"]["start_tick"], x["span"]["end_tick"]) for x in lines if "span" in x
+    ]
+    assert spans == [(str(a), 4, 10), (str(a), 16, None), (str(b), 4, None)]
+    # each log's lines as the single replay prints them, with the log first
+    for log in (a, b):
+        assert main(["replay", str(log), "-c", str(chr_file), "--json"]) == 0
+        single = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+        assert [
+            {k: v for k, v in x.items() if k != "log"} for x in lines if x["log"] == str(log)
+        ] == single
