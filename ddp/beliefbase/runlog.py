@@ -211,15 +211,21 @@ def _apply_ends(base: BeliefBase, time_s: float, source: Source) -> None:
 
 
 def load_run(
-    run_dir: str | Path, rules: Iterable[str | Path] = (), limits: Limits | None = None
+    run_dir: str | Path,
+    rules: Iterable[str | Path] = (),
+    limits: Limits | None = None,
+    robot: str | None = None,
 ) -> Run:
-    """The belief base and plan log of a run directory (``facts.jsonl`` required).
+    """The belief base and plan log of a run directory (``facts.jsonl`` required); of a
+    run with several robots, ``robot``'s (``facts-<robot>.jsonl``, its rules).
 
     Rules files are ``rules`` plus those ``run.json`` lists under ``"rules"`` (relative
     to the run directory); ``limits`` bound clingo's work on them.
     """
+    from ddp.runfiles import run_file
+
     directory = Path(run_dir)
-    facts = directory / "facts.jsonl"
+    facts = run_file(directory, "facts.jsonl", robot)
     if not facts.is_file():
         raise InputError(directory, "not a run directory (no facts.jsonl)")
     meta: dict[str, Any] = {}
@@ -231,6 +237,8 @@ def load_run(
             raise InputError(run_json, exc.msg, exc.lineno, exc.colno) from None
         if not isinstance(meta, dict):
             raise InputError(run_json, "run.json must be a JSON object")
+    if robot is not None:  # a team run: the robot's own summary names its rules
+        meta = {**meta, **meta.get("summary", {}).get("robots", {}).get(robot, {})}
     listed = meta.get("rules", [])
     if not isinstance(listed, list) or not all(isinstance(p, str) for p in listed):
         raise InputError(run_json, "'rules' must be a list of file names (strings)")
@@ -243,6 +251,6 @@ def load_run(
         [n for n, _ in numbered],
         limits,
     )
-    plans = directory / "plan.jsonl"
+    plans = run_file(directory, "plan.jsonl", robot)
     plan_log = PlanLog(read_jsonl(plans, warnings)) if plans.is_file() else None
     return Run(base, plan_log, meta, warnings)

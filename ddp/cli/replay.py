@@ -14,20 +14,30 @@ from pathlib import Path
 
 import click
 
-from ddp.cli._options import log_and_chronicles, parallel_options
+from ddp.cli._options import log_and_chronicles, parallel_options, robot_option
 
 _GLOB_CHARS = frozenset("*?[")  # as ddp.sweep.replay.GLOB_CHARS (not imported: start-up)
 
 
-def resolve_log(log: str, facts_file: str | None) -> tuple[Path, Path | None]:
+def resolve_log(
+    log: str, facts_file: str | None, robot: str | None = None
+) -> tuple[Path, Path | None]:
     """The log file and the facts file: a run directory gives its ``activations.parquet``
-    and, unless ``facts_file`` is given, its ``facts.jsonl`` (if there is one)."""
+    and, unless ``facts_file`` is given, its ``facts.jsonl`` (if there is one); of a run
+    with several robots, ``robot``'s (``activations-<robot>.parquet``, ...)."""
+    from ddp.runfiles import run_file
+
     path = Path(log)
     facts = Path(facts_file) if facts_file else None
     if path.is_dir():
-        if facts is None and (path / "facts.jsonl").is_file():
-            facts = path / "facts.jsonl"
-        path = path / "activations.parquet"
+        own = run_file(path, "facts.jsonl", robot)
+        if facts is None and own.is_file():
+            facts = own
+        path = run_file(path, "activations.parquet", robot)
+    elif robot is not None:
+        from ddp.errors import InputError
+
+        raise InputError("--robot", f"--robot takes a run directory, not the file {log}")
     return path, facts
 
 
@@ -77,6 +87,7 @@ def belief_intervals(facts_path: Path, time0: float, dt_s: float) -> list:
     type=click.Path(dir_okay=False),
     help="Also draw the log and occurrences (PNG/SVG).",
 )
+@robot_option
 @parallel_options(
     "Batch replay (LOG a glob such as 'runs/**/activations.parquet'): logs at once.",
     "Batch replay on Ray: a local Ray, or the cluster at ADDRESS. Needs 'ddp[ray]'.",
@@ -88,11 +99,13 @@ def replay(
     facts_file: str | None,
     online: bool,
     plot_path: str | None,
+    robot: str | None = None,
     workers: int | None = None,
     ray_address: str | None = None,
 ) -> int:
     """Recognize the chronicles of the .chr files on LOG (Parquet, Arrow IPC or CSV, or a
-    run directory: its activations with the belief facts of its facts.jsonl).
+    run directory: its activations with the belief facts of its facts.jsonl; with
+    --robot, one robot's of a run with several).
 
     Prints a table of occurrences (chronicle, time, fact, witness), or with --json one
     object a line: {"chronicle", "tick", "time", "points", "fact": {"name", "tick",
@@ -108,13 +121,17 @@ def replay(
     results as one log at a time.
     """
     if _GLOB_CHARS & set(log) or workers is not None or ray_address is not None:
+        if robot is not None:
+            from ddp.errors import InputError
+
+            raise InputError("--robot", "--robot takes one run directory, not a batch")
         return _batch(log, chronicle_files, facts_file, online, plot_path, workers, ray_address)
     from ddp.logio import read_log
     from ddp.recognizer.language import load_chronicles
     from ddp.recognizer.matching import check_signals
 
     chronicles = load_chronicles(chronicle_files)
-    log_path, facts_path = resolve_log(log, facts_file)
+    log_path, facts_path = resolve_log(log, facts_file, robot)
     activation_log = read_log(log_path)
     check_signals(chronicles, activation_log.signals, activation_log.path)
     facts = []

@@ -6,7 +6,7 @@ import math
 
 import click
 
-from ddp.cli._options import FiniteFloat
+from ddp.cli._options import FiniteFloat, robot_option
 
 
 @click.command(name="shell")
@@ -26,8 +26,10 @@ from ddp.cli._options import FiniteFloat
     show_default=True,
     help="Seconds clingo may take to ground the rules, and for each solve.",
 )
-def shell(run_dir: str, rules: tuple[str, ...], time_limit: float) -> int:
-    """Load RUN_DIR's facts.jsonl (and plan.jsonl) and answer queries.
+@robot_option
+def shell(run_dir: str, rules: tuple[str, ...], time_limit: float, robot: str | None) -> int:
+    """Load RUN_DIR's facts.jsonl (and plan.jsonl) and answer queries (--robot: one
+    robot's of a run with several).
 
     On a terminal: line editing, history and completion of predicate and object names.
     Otherwise commands are read from stdin, one a line, answers on stdout; a malformed
@@ -41,7 +43,7 @@ def shell(run_dir: str, rules: tuple[str, ...], time_limit: float) -> int:
     from ddp.beliefbase.solver import Limits
     from ddp.cli._live_shell import ShellSession
 
-    run = load_run(run_dir, rules, Limits(ground_s=time_limit, solve_s=time_limit))
+    run = load_run(run_dir, rules, Limits(ground_s=time_limit, solve_s=time_limit), robot)
     for warning in run.warnings:
         click.echo(f"warning: {warning}", err=True)
     seconds = run.meta.get("seconds")

@@ -4,6 +4,7 @@ door the other claims. Real physics, clingo and Fast Downward."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 from pathlib import Path
@@ -286,3 +287,37 @@ def test_run_scenario_gives_a_team_run(tmp_path):
     assert isinstance(run, TeamRun)
     assert set(run.robots) == {"r1", "r2"} and run.robot_contacts == 0
     assert run.robots["r1"].truth.height == run.robots["r2"].truth.height == 20 * 40 + 1
+
+
+CHRONICLE = EXAMPLE.parents[1] / "chronicles" / "inroom_at.chr"
+
+
+@pytest.mark.parametrize("robot", ["r1", "r2"])
+def test_replay_and_shell_take_one_robot(runs, capsys, monkeypatch, robot):
+    _, run_dir = runs[1]
+    live = json.loads((run_dir / "run.json").read_text())["summary"]["robots"][robot]
+    capsys.readouterr()
+    assert main(["replay", str(run_dir), "--robot", robot, "-c", str(CHRONICLE), "--json"]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    found = [
+        o["fact"]["name"] + "(" + ", ".join(o["fact"]["args"]) + ")" for o in lines if "fact" in o
+    ]
+    assert found == live["recognized"]  # the same InRoom as the live run, from its own facts
+    monkeypatch.setattr("sys.stdin", io.StringIO("?- Delivered(L).\n"))
+    assert main(["shell", str(run_dir), "--robot", robot]) == 0
+    out = capsys.readouterr().out
+    assert all(letter in out for letter in live["delivered"]), out
+
+
+def test_tools_without_a_robot_name_the_robots(runs, capsys):
+    _, run_dir = runs[1]
+    for args in (
+        ["replay", str(run_dir), "-c", str(CHRONICLE)],
+        ["shell", str(run_dir)],
+        ["plot", str(run_dir)],
+    ):
+        capsys.readouterr()
+        assert main(args) == 2
+        assert "several robots (r1, r2): choose one with --robot" in capsys.readouterr().err
+    assert main(["replay", str(run_dir), "--robot", "r7", "-c", str(CHRONICLE)]) == 2
+    assert "no robot 'r7'" in capsys.readouterr().err
