@@ -7,8 +7,9 @@ at once (pymunk resolves their contacts with the walls and with each other); the
 robot: ground truth → its hooks (recognizer, localization, executor, ...) → its exports
 (``member.exports``, published on the link) → its record (activations, own exports,
 received values; truth). A robot whose hooks ask to stop (its errand done, or given up)
-stands still from then on, still recorded; the run ends when every robot has stopped or
-the time is up.
+is done: its behaviors go on until it is out of the others' way (``member.clear``: the
+office's robots leave a doorway first; at most ``TeamLoop.MAX_CLEAR_S``), then it stands
+still, still recorded; the run ends when every robot stands or the time is up.
 """
 
 from __future__ import annotations
@@ -43,6 +44,11 @@ class TeamMember(Protocol):
         its engine steps: hand them to its behaviors (e.g. as percepts)."""
         ...
 
+    def clear(self, state: LoopState) -> bool:
+        """Whether the robot, done, is out of the others' way and may stand still
+        (optional: without it a robot stands still at once)."""
+        ...
+
 
 @dataclass
 class Member:
@@ -71,6 +77,8 @@ class TeamResult:
 
 class TeamLoop:
     """Runs the members' loops in one world (see the module docstring)."""
+
+    MAX_CLEAR_S = 30.0  # a robot done stands still after this long, out of the way or not
 
     def __init__(self, world: World, members: Sequence[Member], link: TeamLink | None) -> None:
         if len(members) != len(world.robots):
@@ -143,7 +151,11 @@ class TeamLoop:
                         link.publish(m.name, tick, m.exported)  # a stopped robot's zeros too
                     self._record(m, robot, time_s)
                     if not m.finished and (st.stop_reason is not None or first.interrupted):
-                        self._stop(m, tick, time_s)
+                        if m.result is None:  # done: when, and why
+                            status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
+                            m.result = LoopResult(tick, time_s, status, st.stop_reason, {})
+                        if first.interrupted or self._clear(m, st, tick):
+                            self._stop(m)
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if first.interrupted:
@@ -183,13 +195,18 @@ class TeamLoop:
             world.robot_contacts,
         )
 
-    def _stop(self, m: Member, tick: int, time_s: float) -> None:
+    def _clear(self, m: Member, st: LoopState, tick: int) -> bool:
+        """A robot that is done may stand still once it is out of the others' way (its
+        side of the link says so, e.g. not in a doorway), or after ``MAX_CLEAR_S``; until
+        then its behaviors go on (without an operator)."""
+        clear = getattr(m.team, "clear", None)
+        waited_s = (tick - m.result.ticks) * self.world.dt_s if m.result is not None else 0.0
+        return clear is None or waited_s >= self.MAX_CLEAR_S or bool(clear(st))
+
+    def _stop(self, m: Member) -> None:
         """A robot is done: it stands still from now on, its exports are zero (and still
         sent every tick, so that a lost message does not leave a claim standing)."""
-        st = m.loop.state
         m.finished = True
-        status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
-        m.result = LoopResult(tick, time_s, status, st.stop_reason, {})
         m.exported = dict.fromkeys(m.exported, 0.0)
 
     def _record(self, m: Member, robot: Any, time_s: float) -> None:

@@ -321,3 +321,46 @@ def test_tools_without_a_robot_name_the_robots(runs, capsys):
         assert "several robots (r1, r2): choose one with --robot" in capsys.readouterr().err
     assert main(["replay", str(run_dir), "--robot", "r7", "-c", str(CHRONICLE)]) == 2
     assert "no robot 'r7'" in capsys.readouterr().err
+
+
+SAME_ROOM_STARTS = """
+[[starts]]
+name = "south2"
+at = [1.65, 0.6]
+heading_deg = 90
+"""
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_two_robots_sent_to_the_same_room_take_turns(tmp_path, seed):
+    """One behind the other to roomb: the first delivers and moves on out of the doorway,
+    the second waits while the first passes, then enters; they never touch."""
+    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text() + SAME_ROOM_STARTS)
+    text = (EXAMPLE / "scenario.toml").read_text().replace("../../", f"{EXAMPLE.parents[1]}/")
+    text = text.replace('["letter1=roome", "letter2=roomc"]', '["letter1=roomb"]')
+    text = text.replace('["letter3=roomb", "letter4=roomf"]', '["letter2=roomb"]')
+    text = text.replace('start = "north"', 'start = "south2"')
+    (tmp_path / "scenario.toml").write_text(text)
+    rc = main(
+        [
+            "run",
+            str(tmp_path),
+            "--seed",
+            str(seed),
+            "--out",
+            str(tmp_path / "run"),
+            "--quiet",
+            "--no-plots",
+        ]
+    )
+    meta = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert rc == 0, meta["summary"]["stop_reason"]
+    a, b = truth(tmp_path / "run", "r1"), truth(tmp_path / "run", "r2")
+    n = min(a.height, b.height)
+    gap = separation(
+        corners(a["x"].to_numpy()[:n], a["y"].to_numpy()[:n], a["theta"].to_numpy()[:n]),
+        corners(b["x"].to_numpy()[:n], b["y"].to_numpy()[:n], b["theta"].to_numpy()[:n]),
+    )
+    assert gap.min() > 0.01
+    for robot in ("r1", "r2"):
+        assert truth(tmp_path / "run", robot)["region"][-1] == "roomb"

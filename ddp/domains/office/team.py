@@ -15,7 +15,8 @@ tick cannot both wait). The HLB :class:`Yield` follows ``door_busy`` and, while 
 switches off the behaviors that drive (the door approach, wall following, wandering) and
 TimeOut (waiting is not being stuck); the mixer's stop target then holds the robot, and
 AvoidColl still keeps it clear of whatever comes. The wait shows in the activations as
-``Yield``, like TimeOut's.
+``Yield``, like TimeOut's. A robot whose errand is done goes on until it is ``clear_m``
+from every door, then stands (it would otherwise stop in the doorway it just passed).
 """
 
 from __future__ import annotations
@@ -117,6 +118,7 @@ class DoorCourtesy:
     claim_m = 1.5  # a door this near, with the door approach active: claimed
     doorway_m = 0.6  # this near a door's centre: in the doorway, claimed
     yield_m = 2.6  # another robot's claimed door this near: wait
+    clear_m = 2.0  # done, it stands still only this far from every door
 
     def __init__(
         self, setting: Setting, perception: TeamPerception, name: str, robots: Sequence[str]
@@ -162,6 +164,12 @@ class DoorCourtesy:
         if self.claim is None:
             return self._none
         return {"DoorClaim": 1.0, "DoorX": self.claim[0], "DoorY": self.claim[1]}
+
+    def clear(self, state: Any) -> bool:
+        """Done, the robot may stand still once it is out of every doorway (it stopped
+        right after passing a door, into the room it delivered to)."""
+        x, y = self._pose(state)
+        return all(math.hypot(cx - x, cy - y) >= self.clear_m for cx, cy in self.doors)
 
     def receive(self, values: Mapping[str, float], state: Any) -> None:
         busy = 0.0
