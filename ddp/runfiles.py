@@ -10,6 +10,7 @@ shell``, ``ddp plot``) take ``--robot NAME`` to choose one.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 from ddp.errors import InputError
@@ -25,6 +26,20 @@ def robot_file(name: str, robot: str | None) -> str:
         return name
     stem, dot, ext = name.partition(".")
     return f"{stem}-{robot}{dot}{ext}"
+
+
+_ROBOT_FILE = re.compile(r"\A(?P<stem>[a-z_]+)-[a-z][a-z0-9]{0,15}(?P<ext>\.[a-z.]+)\Z")
+
+
+def single_name(name: str) -> str:
+    """The single robot's name of a team run's file (``facts-r2.jsonl`` ->
+    ``facts.jsonl``); other names unchanged.
+
+    >>> single_name("activations-r2.parquet"), single_name("notes.txt")
+    ('activations.parquet', 'notes.txt')
+    """
+    m = _ROBOT_FILE.match(name)
+    return f"{m.group('stem')}{m.group('ext')}" if m else name
 
 
 def run_robots(run_dir: str | Path) -> list[str]:

@@ -238,7 +238,8 @@ def load_run(
         if not isinstance(meta, dict):
             raise InputError(run_json, "run.json must be a JSON object")
     if robot is not None:  # a team run: the robot's own summary names its rules
-        meta = {**meta, **meta.get("summary", {}).get("robots", {}).get(robot, {})}
+        own = meta.get("summary", {}).get("robots", {}).get(robot, {})
+        meta = {**meta, "rules": own.get("rules", [])}
     listed = meta.get("rules", [])
     if not isinstance(listed, list) or not all(isinstance(p, str) for p in listed):
         raise InputError(run_json, "'rules' must be a list of file names (strings)")

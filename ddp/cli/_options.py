@@ -41,22 +41,6 @@ def robot_option(command: Any) -> Any:
     )(command)
 
 
-def run_log(log: str, robot: str | None, name: str = "activations.parquet") -> str:
-    """LOG itself, or in a run directory its ``name`` (of ``robot`` in a team run); a
-    ``--robot`` without a run directory is an error."""
-    from pathlib import Path
-
-    from ddp.errors import InputError
-    from ddp.runfiles import run_file
-
-    path = Path(log)
-    if path.is_dir():
-        return str(run_file(path, name, robot))
-    if robot is not None:
-        raise InputError("--robot", f"--robot takes a run directory, not the file {log}")
-    return log
-
-
 def parallel_options(workers_help: str, ray_help: str) -> Callable[[Any], Any]:
     """``--workers N`` and ``--ray [ADDRESS]`` (a local Ray without an address), as
     ``workers`` and ``ray_address`` (None when not given, "" for a local Ray)."""

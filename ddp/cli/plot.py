@@ -12,7 +12,7 @@ from pathlib import Path
 
 import click
 
-from ddp.cli._options import log_and_chronicles, robot_option, run_log
+from ddp.cli._options import log_and_chronicles, robot_option
 
 MAX_PANELS = 40
 
@@ -46,14 +46,18 @@ def plot(
 ) -> int:
     """One lane per signal with its hi/lo bands; occurrences with witness points and fact
     time. LOG may be a run directory (its activations; ``--robot`` of a team run's)."""
+    from ddp.cli.replay import belief_intervals, resolve_log
     from ddp.errors import InputError
     from ddp.logio import read_log
     from ddp.recognizer import load_chronicles, recognize
 
-    log = run_log(log, robot)
+    log_path, facts_path = resolve_log(log, None, robot)  # a run directory: its facts too
+    log = str(log_path)
     target = Path(out) if out else Path(log).with_suffix(".png")
     if target.suffix.lower() not in (".png", ".svg"):
         raise InputError(target, f"unknown plot format '{target.suffix}' (expected .png or .svg)")
+    if out is None and target.exists():
+        raise InputError(target, "exists (a run's own picture?): name the plot with --out")
     activation_log = read_log(log)
     signals = activation_log.signals
     if not signals:
@@ -64,7 +68,11 @@ def plot(
     if len(chosen) > MAX_PANELS:
         raise InputError(log, f"--signal given {len(chosen)} times: at most {MAX_PANELS} panels")
     chronicles = load_chronicles(chronicle_files) if chronicle_files else None
-    occs = recognize(activation_log, chronicles) if chronicles else []
+    facts = []
+    if chronicles and facts_path is not None:
+        time0 = float(activation_log.frame.get_column("time")[0])
+        facts = belief_intervals(facts_path, time0, activation_log.dt_s)
+    occs = recognize(activation_log, chronicles, facts=facts) if chronicles else []
     lanes = list(dict.fromkeys(chosen)) or _lanes(signals, chronicles)
     _draw(activation_log.frame, occs, target, chronicles, lanes, str(log))
     shown = f"{len(signals)} signals"

@@ -136,8 +136,10 @@ def run(
     one that another run is writing to is refused always. Nothing is written before the
     input is valid. Writes activations.parquet, truth.parquet, facts.jsonl, run.json and (unless
     --no-plots) activations.png and trajectory.png, and plan.jsonl for a scenario with
-    [deliberation]. Events (plans, operators, recognitions, belief changes) are printed
-    to stdout as they happen, one line each (JSON lines with --json, run.json last).
+    [deliberation]; with several robots ([[robots]]) each robot's files carry its name
+    (activations-r1.parquet, facts-r1.jsonl, ...) and trajectory.png shows them all.
+    Events (plans, operators, recognitions, belief changes) are printed to stdout as
+    they happen, one line each (JSON lines with --json, run.json last; --quiet: none).
     With [deliberation] the exit status is 0 when the mission's goal was reached, 1 when
     not. --shell opens the belief-base shell on the final in-memory state (also after
     Ctrl-C); --shell-at T pauses the run at simulated time T with the shell on the live
@@ -156,9 +158,11 @@ def run(
     console = Console(stderr=True)
 
     def on_event(event: dict) -> None:
+        if quiet:
+            return
         if as_json:
             click.echo(json.dumps(event))
-        elif not quiet:
+        else:
             robot = event.get("robot")  # one robot of a team: its name first
             click.echo(f"{robot:<4}{describe_event(event)}" if robot else describe_event(event))
 
@@ -170,6 +174,8 @@ def run(
             "--shell and --shell-at take one robot: after the run, "
             f"ddp shell RUN_DIR --robot {loaded.robots[0].name}"
         )
+    if loaded.robots and gif:
+        raise click.UsageError("--gif draws one robot: a run with several has trajectory.png")
     parts = prepare(
         loaded,
         seed=seed,

@@ -7,8 +7,9 @@ at once (pymunk resolves their contacts with the walls and with each other); the
 robot: ground truth → its hooks (recognizer, localization, executor, ...) → its exports
 (``member.exports``, published on the link) → its record (activations, own exports,
 received values; truth). A robot whose hooks ask to stop (its errand done, or given up)
-is done: its behaviors go on until it is out of the others' way (``member.clear``: the
-office's robots leave a doorway first; at most ``TeamLoop.MAX_CLEAR_S``), then it stands
+is done: its behaviors go on, biased by its last operator, until it is out of the others'
+way (``member.clear``: the office's robots leave a doorway first; at most
+``TeamLoop.MAX_CLEAR_S``), then it stands
 still, still recorded; the run ends when every robot stands or the time is up.
 """
 
@@ -61,6 +62,7 @@ class Member:
     finished: bool = False
     result: LoopResult | None = None
     exported: dict[str, float] = field(default_factory=dict)
+    last_influence: Any = None  # the last operator's influence column (kept while clearing)
 
 
 @dataclass(frozen=True)
@@ -119,7 +121,7 @@ class TeamLoop:
             for m, robot in zip(members, robots, strict=True):
                 st = m.loop.state
                 st.truth = robot.truth()
-                self._record(m, robot, 0.0)
+                self._record(m, robot, 0, 0.0)
                 for hook in m.loop.hooks:
                     start = getattr(hook, "on_start", None)
                     if start is not None:
@@ -145,11 +147,17 @@ class TeamLoop:
                         st.tick, st.time_s = tick, time_s
                         for hook in m.loop.hooks:
                             hook.on_tick(tick, time_s, st)
+                        engine = m.loop.engine
+                        if m.result is None:
+                            if engine.influence is not None:
+                                m.last_influence = engine.influence
+                        else:  # done, clearing the way: its last operator's bias goes on
+                            engine.influence = m.last_influence
                         if m.team is not None:
                             m.exported = dict(m.team.exports(st))
                     if link is not None and m.team is not None:
                         link.publish(m.name, tick, m.exported)  # a stopped robot's zeros too
-                    self._record(m, robot, time_s)
+                    self._record(m, robot, tick, time_s)
                     if not m.finished and (st.stop_reason is not None or first.interrupted):
                         if m.result is None:  # done: when, and why
                             status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
@@ -209,7 +217,7 @@ class TeamLoop:
         m.finished = True
         m.exported = dict.fromkeys(m.exported, 0.0)
 
-    def _record(self, m: Member, robot: Any, time_s: float) -> None:
+    def _record(self, m: Member, robot: Any, tick: int, time_s: float) -> None:
         rec = m.loop.recorder
         if rec is None:
             return
@@ -219,7 +227,7 @@ class TeamLoop:
             exported = m.exported
             extra = [exported.get(k, 0.0) for k in self.link.exports[m.name]]
             if m.team is not None:
-                extra += self.link.receive(m.name, st.tick).values()
+                extra += self.link.receive(m.name, tick).values()
         rec.record(
             time_s, m.loop.engine.activations, st.truth, robot.odometry(), st.pose_estimate, extra
         )

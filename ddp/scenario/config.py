@@ -61,7 +61,7 @@ from typing import Any
 
 from ddp.errors import InputError
 from ddp.executive.domain import Domain
-from ddp.tomlfile import Table, TomlDoc, load_dataclass
+from ddp.tomlfile import Locator, Table, TomlDoc, load_dataclass
 
 DEFAULT_DOMAIN = "ddp.domains.office"
 # module paths of the first release -> where they live now (old scenario files keep working)
@@ -249,8 +249,11 @@ def load_scenario(path: str | Path) -> Scenario:
     known = (*CORE_SECTIONS, *domain.sections)
     for section in doc.data:
         if section not in known:
-            raise doc.table(section).error(
-                None, f"unknown section [{section}] (known: {', '.join(sorted(known))})"
+            raise InputError(
+                file,
+                f"unknown section [{section}] (known: {', '.join(sorted(known))})",
+                Locator(doc.text).table(section),
+                1,
             )
     arena_table = doc.table("arena")
     if "file" not in arena_table.data:
@@ -344,6 +347,11 @@ def _robots(doc: TomlDoc, domain: Domain) -> list[RobotEntry]:
                 if not isinstance(value, str):
                     raise table.error(key, f"'{key}' must be a string")
             elif key in domain.sections:
+                if domain.sections[key].edit_world is not None:
+                    raise table.error(
+                        key,
+                        f"[{key}] changes the world all robots share: give it once, not per robot",
+                    )
                 if not isinstance(value, dict):
                     raise table.error(key, f"'{key}' must be a table of [{key}]'s keys")
             else:
@@ -352,6 +360,8 @@ def _robots(doc: TomlDoc, domain: Domain) -> list[RobotEntry]:
         name = table.data.get("name")
         if name is None:
             raise table.error(None, "a [[robots]] entry needs 'name'")
+        if "start" not in table.data:
+            raise table.error(None, f"robot '{name}' needs 'start' (a start pose of the arena)")
         if not ROBOT_NAME.match(name):
             raise table.error(
                 "name", f"robot name {name!r}: a lowercase letter, then up to 15 letters or digits"
@@ -362,6 +372,15 @@ def _robots(doc: TomlDoc, domain: Domain) -> list[RobotEntry]:
         out.append(RobotEntry(name, table.data.get("start", "default"), sections, table))
     if len(out) == 1:
         raise entries[0].error(None, "one [[robots]] entry: a single robot needs none")
+    if out:
+        arena = doc.table("arena")
+        if "start" in arena.data:
+            raise arena.error("start", "with [[robots]], each robot's entry names its start")
+        for section in domain.sections:
+            if section in doc.data and any(section in r.sections for r in out):
+                raise doc.table(section).error(
+                    None, f"[{section}] and the robots' own '{section}': give it per robot"
+                )
     for k, r in enumerate(out):
         if any(o.start == r.start for o in out[:k]):
             raise r.table.error(

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ddp.errors import InputError
+from ddp.runfiles import single_name
 
 LOCK_NAME = ".ddp-run.lock"
 # the pictures of a run (ddp.scenario.pictures)
@@ -65,7 +66,7 @@ def _os_reason(exc: OSError) -> str:
 def is_run_file(path: Path) -> bool:
     """``path`` is a file a run writes (by its name, and a file, not a folder)."""
     m = _TEMPORARY.match(path.name)
-    name = m.group("name") if m else path.name
+    name = single_name(m.group("name") if m else path.name)  # a team's: facts-r2.jsonl
     return name in RUN_FILES and path.is_file() and not path.is_symlink()
 
 

@@ -208,6 +208,19 @@ start = "north"
         (('start = "north"', 'start = "north"\nerrand = 3'), 14, "'errand' must be a table"),
         (('start = "north"', 'start = "north"\n\n[team]\nloss = 1.5'), 16, "'loss'"),
         (('start = "north"', 'start = "north"\n\n[team]\ndelay_s = -1'), 16, "'delay_s'"),
+        (
+            ('start = "north"', 'start = "north"\nfaults = { door_closed = "doorb" }'),
+            14,
+            "[faults] changes the world all robots share",
+        ),
+        (('start = "north"\n', ""), 11, "robot 'r2' needs 'start'"),
+        (('file = "floor.toml"', 'file = "floor.toml"\nstart = "north"'), 6, "names its start"),
+        (('[[robots]]\nname = "r2"', '[[robotz]]\nname = "r2"'), 11, "unknown section [robotz]"),
+        (
+            ('start = "north"', 'start = "north"\nerrand = { deliver = ["x=roomb"] }\n\n[errand]'),
+            16,
+            "[errand] and the robots' own 'errand'",
+        ),
     ],
 )
 def test_bad_robots_are_located_errors(tmp_path, capsys, edit, line, message):
@@ -364,3 +377,36 @@ def test_two_robots_sent_to_the_same_room_take_turns(tmp_path, seed):
     assert gap.min() > 0.01
     for robot in ("r1", "r2"):
         assert truth(tmp_path / "run", robot)["region"][-1] == "roomb"
+
+
+def test_a_robot_that_yields_on_its_errand_stands(runs):
+    """With the deliberation on, an operator still stimulates a driving behavior; the
+    wait must hold the robot all the same (at most a creep of a few cm/s)."""
+    waits = 0
+    for _, run_dir in runs.values():
+        for robot in ("r1", "r2"):
+            act = pl.read_parquet(run_dir / f"activations-{robot}.parquet")
+            t = truth(run_dir, robot)
+            speed = np.hypot(np.diff(t["x"].to_numpy()), np.diff(t["y"].to_numpy())) * 40
+            full = act["Yield"].to_numpy()[1:] > 0.9
+            # from half a second into each wait (the robot brakes from 0.35 m/s first)
+            settled = full & np.concatenate([np.zeros(20, bool), full[:-20]])
+            if settled.sum() >= 40:
+                waits += 1
+                assert speed[settled].mean() < 0.06, (run_dir, robot, speed[settled].mean())
+    assert waits >= 1
+
+
+def test_plot_never_overwrites_a_run_picture_and_uses_the_run_facts(runs, capsys, tmp_path):
+    _, run_dir = runs[0]
+    before = (run_dir / "activations-r2.png").read_bytes()
+    assert main(["plot", str(run_dir), "--robot", "r2", "-c", str(CHRONICLE)]) == 2
+    assert "exists" in capsys.readouterr().err
+    assert (run_dir / "activations-r2.png").read_bytes() == before
+    out = tmp_path / "r2.png"
+    assert (
+        main(["plot", str(run_dir), "--robot", "r2", "-c", str(CHRONICLE), "--out", str(out)]) == 0
+    )
+    live = json.loads((run_dir / "run.json").read_text())["summary"]["robots"]["r2"]
+    assert f"{len(live['recognized'])} occurrences" in capsys.readouterr().out
+    assert out.is_file()

@@ -13,8 +13,9 @@ robot claims a door within ``yield_m`` of its own pose estimate, unless it claim
 door itself and ranks first (the earlier robot in ``[[robots]]``: two claims at the same
 tick cannot both wait). The HLB :class:`Yield` follows ``door_busy`` and, while active,
 switches off the behaviors that drive (the door approach, wall following, wandering) and
-TimeOut (waiting is not being stuck); the mixer's stop target then holds the robot, and
-AvoidColl still keeps it clear of whatever comes. The wait shows in the activations as
+TimeOut (waiting is not being stuck); the LLB :class:`WaitAtDoor` follows it with a stop
+target, which outweighs what an operator's stimulation leaves of the others in the
+mixer, and AvoidColl still keeps the robot clear of whatever comes. The wait shows in the activations as
 ``Yield``, like TimeOut's. A robot whose errand is done goes on until it is ``clear_m``
 from every door, then stands (it would otherwise stop in the doorway it just passed).
 """
@@ -29,7 +30,7 @@ from ddp.domains.office.behaviors import INVENTORY, AvoidColl, CloseToDoor, InCo
 from ddp.domains.office.percepts import OfficePerception, OfficePercepts
 from ddp.executive.domain import TeamSystem
 from ddp.executive.localization import Setting
-from ddp.runtime.behavior import Behavior, HighLevelBehavior
+from ddp.runtime.behavior import Behavior, HighLevelBehavior, LowLevelBehavior
 
 EXPORTS = ("DoorClaim", "DoorX", "DoorY")
 K_YIELD = 30.0  # 1/s: well above any operator's influence, like TimeOut's
@@ -81,6 +82,26 @@ class Yield(HighLevelBehavior):
         return self.k_off * (1.0 - p.door_busy)
 
 
+class WaitAtDoor(LowLevelBehavior):
+    """Follows Yield: stand still. The mixer normalizes by the activations (eq. 5), so
+    switching the driving behaviors off is not enough while an operator stimulates one of
+    them (FollowLeftWall at 0.1 alone still drives at full speed): this LLB's stop target
+    outweighs what is left of them."""
+
+    reads = ("Yield",)
+    k_on = 8.0
+    k_off = 4.0
+
+    def on_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_on * a["Yield"]
+
+    def off_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_off * (1.0 - a["Yield"])
+
+    def target(self, p: Any, a: Mapping[str, float]) -> tuple[float, float]:
+        return (0.0, 0.0)
+
+
 def yielding(cls: type[Behavior]) -> type[Behavior]:
     """``cls`` switched off while Yield is active (its name stays, so the influence
     matrix and the chronicles still name it)."""
@@ -107,9 +128,9 @@ NOT_YIELDING = (InCorridor, CloseToDoor, AvoidColl)  # perception and safety go 
 
 
 def team_behaviors(**params: dict[str, float]) -> list[Behavior]:
-    """The office inventory with Yield; ``params`` maps a name to overrides."""
+    """The office inventory with Yield and WaitAtDoor; ``params`` maps a name to overrides."""
     classes = [c if c in NOT_YIELDING else yielding(c) for c in INVENTORY]
-    return [c(**params.get(c.__name__, {})) for c in (*classes, Yield)]
+    return [c(**params.get(c.__name__, {})) for c in (*classes, Yield, WaitAtDoor)]
 
 
 class DoorCourtesy:
