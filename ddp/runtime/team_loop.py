@@ -7,9 +7,9 @@ at once (pymunk resolves their contacts with the walls and with each other); the
 robot: ground truth → its hooks (recognizer, localization, executor, ...) → its exports
 (``member.exports``, published on the link) → its record (activations, own exports,
 received values; truth). A robot whose hooks ask to stop (its errand done, or given up)
-is done: its behaviors go on, biased by its last operator, until it is out of the others'
-way (``member.clear``: the office's robots leave a doorway first; at most
-``TeamLoop.MAX_CLEAR_S``), then it stands
+is done: its behaviors go on (without an operator; ``member.receive`` sees that the state
+has a stop reason) until it is out of the others' way (``member.clear``: the office's
+robots leave a doorway first; at most ``TeamLoop.MAX_CLEAR_S``), then it stands
 still, still recorded; the run ends when every robot stands or the time is up.
 """
 
@@ -62,7 +62,6 @@ class Member:
     finished: bool = False
     result: LoopResult | None = None
     exported: dict[str, float] = field(default_factory=dict)
-    last_influence: Any = None  # the last operator's influence column (kept while clearing)
 
 
 @dataclass(frozen=True)
@@ -80,7 +79,7 @@ class TeamResult:
 class TeamLoop:
     """Runs the members' loops in one world (see the module docstring)."""
 
-    MAX_CLEAR_S = 30.0  # a robot done stands still after this long, out of the way or not
+    MAX_CLEAR_S = 20.0  # a robot done stands still after this long, out of the way or not
 
     def __init__(self, world: World, members: Sequence[Member], link: TeamLink | None) -> None:
         if len(members) != len(world.robots):
@@ -147,12 +146,6 @@ class TeamLoop:
                         st.tick, st.time_s = tick, time_s
                         for hook in m.loop.hooks:
                             hook.on_tick(tick, time_s, st)
-                        engine = m.loop.engine
-                        if m.result is None:
-                            if engine.influence is not None:
-                                m.last_influence = engine.influence
-                        else:  # done, clearing the way: its last operator's bias goes on
-                            engine.influence = m.last_influence
                         if m.team is not None:
                             m.exported = dict(m.team.exports(st))
                     if link is not None and m.team is not None:

@@ -82,6 +82,9 @@ def test_both_errands_are_done_in_the_right_rooms(runs, seed):
             # when the delivery was believed
             k = int(np.searchsorted(t["time"].to_numpy(), entry["time_s"] - 1e-9))
             assert t["region"][k] == entry["to"], (robot, letter)
+        # done, it cleared the doorway into the room it delivered to last, and stayed
+        last = max(summary["letters"].values(), key=lambda e: e["time_s"])
+        assert t["region"][-1] == last["to"], robot
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -388,7 +391,9 @@ def test_a_robot_that_yields_on_its_errand_stands(runs):
             act = pl.read_parquet(run_dir / f"activations-{robot}.parquet")
             t = truth(run_dir, robot)
             speed = np.hypot(np.diff(t["x"].to_numpy()), np.diff(t["y"].to_numpy())) * 40
-            full = act["Yield"].to_numpy()[1:] > 0.9
+            # a wait at a door (once its errand is over, a robot yields too, and clears
+            # the doorway it delivered through: ClearDoor)
+            full = (act["Yield"].to_numpy()[1:] > 0.9) & (act["ClearDoor"].to_numpy()[1:] < 0.1)
             # from half a second into each wait (the robot brakes from 0.35 m/s first)
             settled = full & np.concatenate([np.zeros(20, bool), full[:-20]])
             if settled.sum() >= 40:

@@ -16,8 +16,9 @@ switches off the behaviors that drive (the door approach, wall following, wander
 TimeOut (waiting is not being stuck); the LLB :class:`WaitAtDoor` follows it with a stop
 target, which outweighs what an operator's stimulation leaves of the others in the
 mixer, and AvoidColl still keeps the robot clear of whatever comes. The wait shows in the activations as
-``Yield``, like TimeOut's. A robot whose errand is done goes on until it is ``clear_m``
-from every door, then stands (it would otherwise stop in the doorway it just passed).
+``Yield``, like TimeOut's. A robot whose errand is done yields too, and :class:`ClearDoor`
+takes it straight on, slowly, until it is 2 m from every door, then it stands (it would
+otherwise stop in the doorway it has just passed).
 """
 
 from __future__ import annotations
@@ -37,9 +38,11 @@ K_YIELD = 30.0  # 1/s: well above any operator's influence, like TimeOut's
 
 
 class TeamPercepts(OfficePercepts):
-    """The office percepts and ``door_busy`` (another robot claims a door near this one)."""
+    """The office percepts, ``door_busy`` (another robot claims a door near this one),
+    ``done`` (the robot's errand is over) and ``door_near_m`` (to the nearest door of the
+    floor plan, by the pose estimate)."""
 
-    __slots__ = ("door_busy",)
+    __slots__ = ("door_busy", "done", "door_near_m")
 
 
 class TeamPerception(OfficePerception):
@@ -52,14 +55,19 @@ class TeamPerception(OfficePerception):
         p = TeamPercepts()
         for name in OfficePercepts.__slots__:
             setattr(p, name, getattr(self.p, name))
-        p.door_busy = 0.0
+        p.door_busy = p.done = 0.0
+        p.door_near_m = math.inf
         self.p = p
         self.door_busy = 0.0
+        self.done = 0.0
+        self.door_near_m = math.inf
         self._waited = 0
 
     def update(self, r: Any) -> OfficePercepts:
         p = super().update(r)
         p.door_busy = self.door_busy  # type: ignore[attr-defined]
+        p.done = self.done  # type: ignore[attr-defined]
+        p.door_near_m = self.door_near_m  # type: ignore[attr-defined]
         if self.door_busy:
             self._waited = round(self.params.stuck_window_s / self.dt_s)
         if self._waited:
@@ -69,17 +77,18 @@ class TeamPerception(OfficePerception):
 
 
 class Yield(HighLevelBehavior):
-    """Active while another robot claims a door near this one: wait until it is free."""
+    """Active while another robot claims a door near this one (wait until it is free),
+    and once the robot's errand is over (it leaves the way to the others)."""
 
     timescale = 1.0  # as fast as an LLB: stop before the door, not in it
     k_on = 8.0
     k_off = 3.0
 
     def on_force(self, p: Any, a: Mapping[str, float]) -> float:
-        return self.k_on * p.door_busy
+        return self.k_on * max(p.door_busy, p.done)
 
     def off_force(self, p: Any, a: Mapping[str, float]) -> float:
-        return self.k_off * (1.0 - p.door_busy)
+        return self.k_off * (1.0 - max(p.door_busy, p.done))
 
 
 class WaitAtDoor(LowLevelBehavior):
@@ -93,13 +102,32 @@ class WaitAtDoor(LowLevelBehavior):
     k_off = 4.0
 
     def on_force(self, p: Any, a: Mapping[str, float]) -> float:
-        return self.k_on * a["Yield"]
+        return self.k_on * a["Yield"] * (1.0 - p.done)
 
     def off_force(self, p: Any, a: Mapping[str, float]) -> float:
-        return self.k_off * (1.0 - a["Yield"])
+        return self.k_off * (1.0 - a["Yield"] + p.done)
 
     def target(self, p: Any, a: Mapping[str, float]) -> tuple[float, float]:
         return (0.0, 0.0)
+
+
+class ClearDoor(LowLevelBehavior):
+    """Once the errand is over: straight on, slowly, until ``clear_m`` from every door
+    (the robot delivers right after passing a door, and would stand in it), then stop."""
+
+    k_on = 8.0
+    k_off = 4.0
+    clear_m = 2.0
+    speed = 0.2
+
+    def on_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_on * p.done
+
+    def off_force(self, p: Any, a: Mapping[str, float]) -> float:
+        return self.k_off * (1.0 - p.done)
+
+    def target(self, p: Any, a: Mapping[str, float]) -> tuple[float, float]:
+        return (0.0, self.speed if p.door_near_m < self.clear_m else 0.0)
 
 
 def yielding(cls: type[Behavior]) -> type[Behavior]:
@@ -128,9 +156,10 @@ NOT_YIELDING = (InCorridor, CloseToDoor, AvoidColl)  # perception and safety go 
 
 
 def team_behaviors(**params: dict[str, float]) -> list[Behavior]:
-    """The office inventory with Yield and WaitAtDoor; ``params`` maps a name to overrides."""
+    """The office inventory with Yield, WaitAtDoor and ClearDoor; ``params`` maps a name
+    to overrides."""
     classes = [c if c in NOT_YIELDING else yielding(c) for c in INVENTORY]
-    return [c(**params.get(c.__name__, {})) for c in (*classes, Yield, WaitAtDoor)]
+    return [c(**params.get(c.__name__, {})) for c in (*classes, Yield, WaitAtDoor, ClearDoor)]
 
 
 class DoorCourtesy:
@@ -139,7 +168,6 @@ class DoorCourtesy:
     claim_m = 1.5  # a door this near, with the door approach active: claimed
     doorway_m = 0.6  # this near a door's centre: in the doorway, claimed
     yield_m = 2.6  # another robot's claimed door this near: wait
-    clear_m = 2.0  # done, it stands still only this far from every door
 
     def __init__(
         self, setting: Setting, perception: TeamPerception, name: str, robots: Sequence[str]
@@ -190,9 +218,16 @@ class DoorCourtesy:
         """Done, the robot may stand still once it is out of every doorway (it stopped
         right after passing a door, into the room it delivered to)."""
         x, y = self._pose(state)
-        return all(math.hypot(cx - x, cy - y) >= self.clear_m for cx, cy in self.doors)
+        return all(math.hypot(cx - x, cy - y) >= ClearDoor.clear_m for cx, cy in self.doors)
 
     def receive(self, values: Mapping[str, float], state: Any) -> None:
+        perception = self.perception
+        perception.done = 1.0 if state.stop_reason is not None else 0.0
+        if perception.done:
+            x, y = self._pose(state)
+            perception.door_near_m = min(
+                (math.hypot(cx - x, cy - y) for cx, cy in self.doors), default=math.inf
+            )
         busy = 0.0
         for claim, kx, ky, rank in self._others:
             if values[claim] < 0.5:
