@@ -30,11 +30,14 @@ root of on·(1 + on) + k_bi·α(α − β) = 0 (0.179 for on = 0.15).
 0.5
 
 Integration is explicit Euler at ``dt_s`` with α clipped to [0, 1]; stable while
-dt·(on + off + |I|) <= 2 (at 40 Hz: rates up to 80/s).
+dt·(on + off + |I|) <= 2 (at 40 Hz: rates up to 80/s). ``integrate`` does both steps on
+plain floats for the engine: the same operations in the same order, so the same bits,
+without numpy's overhead on arrays of a handful of behaviors.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,3 +87,45 @@ def euler_step(alpha: np.ndarray, rate: np.ndarray, dt_s: float) -> np.ndarray:
     out = alpha + dt_s * rate
     np.minimum(out, 1.0, out=out)
     return np.maximum(out, 0.0, out=out)
+
+
+def oct_pairs(influence: np.ndarray | None) -> list[tuple[float, float]] | None:
+    """The influence column as (|I|, sign⁺(I)) per behavior, for :func:`integrate`."""
+    if influence is None:
+        return None
+    return [(abs(i), 1.0 if i > 0 else 0.0) for i in np.asarray(influence, dtype=float).tolist()]
+
+
+def integrate(
+    alpha: Sequence[float],
+    on: Sequence[float],
+    off: Sequence[float],
+    timescale: Sequence[float],
+    dynamics: Dynamics,
+    dt_s: float,
+    oct: Sequence[tuple[float, float]] | None = None,
+) -> list[float]:
+    """:func:`activation_rate` then :func:`euler_step`, on plain floats, bit for bit.
+
+    ``oct`` is :func:`oct_pairs` of the influence column (None: no operator). Each
+    expression is the array code's, term by term, so rounding is the same:
+
+    >>> args = ([0.2, 0.7], [1.5, 0.0], [0.5, 2.0], [1.0, 0.5], Dynamics())
+    >>> infl = np.array([3.0, -2.0])
+    >>> ref = euler_step(np.array(args[0]), activation_rate(*map(np.array, args[:4]),
+    ...     args[4], infl), 1 / 40)
+    >>> integrate(*args, 1 / 40, oct_pairs(infl)) == ref.tolist()
+    True
+    """
+    k, beta = dynamics.k_bistable, dynamics.beta
+    out = []
+    for b, a in enumerate(alpha):
+        n = on[b]
+        total = n + off[b]
+        rate = timescale[b] * (n - total * a + (k * a * (1.0 - a)) * (a - beta) / (1.0 + total))
+        if oct is not None:
+            size, sign = oct[b]
+            rate = rate + size * (sign - a)
+        x = a + dt_s * rate
+        out.append(0.0 if x <= 0.0 else (1.0 if x > 1.0 else x))  # NaN stays, as in numpy
+    return out

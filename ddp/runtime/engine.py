@@ -1,8 +1,10 @@
 """The DD engine: percepts → forces → activation dynamics → targets → mixer → command.
 
 State lives in numpy arrays aligned with ``behavior_names``; a tick evaluates each
-behavior's two forces (plain float arithmetic), then integrates all activations in a
-handful of array operations, and mixes the LLB targets (eq. 5).
+behavior's two forces (plain float arithmetic), integrates all activations and mixes the
+LLB targets (eq. 5) on plain floats: for a handful of behaviors that is several times
+cheaper than numpy's per-call overhead, and bit for bit the same as the array code of
+:mod:`ddp.runtime.activation`.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ddp.command import DT_S, Command
-from ddp.runtime.activation import Dynamics, activation_rate, euler_step
+from ddp.runtime.activation import Dynamics, integrate, oct_pairs
 from ddp.runtime.behavior import Behavior, BehaviorDefinitionError, LowLevelBehavior
 from ddp.runtime.mixer import STOP_EPSILON, MotorController, mix
 
@@ -105,6 +107,11 @@ class Engine:
         self._on_fns = [b.on_force for b in self.behaviors]
         self._off_fns = [b.off_force for b in self.behaviors]
         self._target_fns = [b.target for b in self.llbs]
+        self._timescale = self.timescale.tolist()
+        self._llb_list = self.llb_index.tolist()
+        # the influence as (|I|, sign+) per behavior, and the array it was made from
+        self._oct: list[tuple[float, float]] | None = None
+        self._oct_of: np.ndarray | None = None
 
     def index(self, name: str) -> int:
         return self.behavior_names.index(name)
@@ -113,11 +120,13 @@ class Engine:
         return float(self.activations[self.behavior_names.index(name)])
 
     def set_influence(self, column: np.ndarray | None) -> None:
-        """Operator influence I_b (1/s) aligned with ``behavior_names``; None = no operator."""
+        """Operator influence I_b (1/s) aligned with ``behavior_names``; None = no operator.
+
+        The column is copied: to change the influence, set a new one."""
         if column is None:
             self.influence = None
             return
-        col = np.asarray(column, dtype=float)
+        col = np.array(column, dtype=float)
         if col.shape != (len(self.behaviors),):
             raise ValueError(
                 f"influence column has shape {col.shape}, expected ({len(self.behaviors)},)"
@@ -128,18 +137,21 @@ class Engine:
         """One tick: update percepts and activations, mix targets, return the command."""
         p = self.perception.update(readings) if self.perception is not None else readings
         self.percepts = p
-        names = self.behavior_names
-        a = dict(zip(names, self.activations.tolist(), strict=True))
+        alpha = self.activations.tolist()
+        a = dict(zip(self.behavior_names, alpha, strict=True))
         if not self._checked:
             self._check_reads(p, a)
-        self.on = on = np.array([f(p, a) for f in self._on_fns])
-        self.off = off = np.array([f(p, a) for f in self._off_fns])
+        # float arrays, as the forces would be in the array code (bools and ints included)
+        self.on = on = np.array([f(p, a) for f in self._on_fns], dtype=float)
+        self.off = off = np.array([f(p, a) for f in self._off_fns], dtype=float)
         targets = [f(p, a) for f in self._target_fns]
-        rate = activation_rate(
-            self.activations, on, off, self.timescale, self.dynamics, self.influence
+        if self.influence is not self._oct_of:  # a new column (set_influence replaces it)
+            self._oct, self._oct_of = oct_pairs(self.influence), self.influence
+        new = integrate(
+            alpha, on.tolist(), off.tolist(), self._timescale, self.dynamics, self.dt_s, self._oct
         )
-        self.activations = alpha = euler_step(self.activations, rate, self.dt_s)
-        direction, velocity = mix(alpha[self.llb_index].tolist(), targets, self.epsilon)
+        self.activations = np.array(new)
+        direction, velocity = mix([new[i] for i in self._llb_list], targets, self.epsilon)
         self.targets = targets
         self.reference = (direction, velocity)
         return self.motor.command(direction, velocity)

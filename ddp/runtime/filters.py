@@ -105,16 +105,20 @@ class Progress:
         self.tick = 0
         self.displacement_m = 0.0
         self.path_m = 0.0
+        self._full = False  # the window is full (changes only when a sample is taken)
 
     def update(self, x: float, y: float) -> bool:
         """Feed this tick's position; True once the window is full (the values mean it)."""
-        if self.tick % self.every == 0:
-            if self.samples:
-                px, py = self.samples[-1]
+        tick = self.tick
+        self.tick = tick + 1
+        if tick % self.every == 0:
+            samples = self.samples
+            if samples:
+                px, py = samples[-1]
                 self.steps.append(math.hypot(x - px, y - py))
-            self.samples.append((x, y))
-            x0, y0 = self.samples[0]
+            samples.append((x, y))
+            x0, y0 = samples[0]
             self.displacement_m = math.hypot(x - x0, y - y0)
             self.path_m = sum(self.steps)
-        self.tick += 1
-        return len(self.samples) == self.samples.maxlen
+            self._full = len(samples) == samples.maxlen
+        return self._full

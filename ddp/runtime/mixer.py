@@ -31,10 +31,14 @@ def mix(
     >>> [round(x, 3) for x in mix([0.5, 0.5], [(0.4, 0.5), (-1.0, 0.3)])]
     [-0.3, 0.4]
     """
-    total = float(sum(alpha)) + epsilon
-    direction = sum(a * t[0] for a, t in zip(alpha, targets, strict=True)) / total
-    velocity = sum(a * t[1] for a, t in zip(alpha, targets, strict=True)) / total
-    return (float(direction), float(velocity))
+    # one plain left-to-right loop (as ``sum`` adds floats up to Python 3.11): fewer calls
+    total = direction = velocity = 0
+    for a, t in zip(alpha, targets, strict=True):
+        total += a
+        direction += a * t[0]
+        velocity += a * t[1]
+    total = float(total) + epsilon
+    return (float(direction / total), float(velocity / total))
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from ddp.runtime.activation import Dynamics, activation_rate, euler_step, oct_term
+from ddp.runtime.activation import (
+    Dynamics,
+    activation_rate,
+    euler_step,
+    integrate,
+    oct_pairs,
+    oct_term,
+)
 
 DT = 1 / 40
 DYN = Dynamics()
@@ -103,3 +110,22 @@ def test_hlb_timescale_slows_the_dynamics():
 def test_euler_step_clips_to_unit_interval():
     a = euler_step(np.array([0.99, 0.01]), np.array([10.0, -10.0]), DT)
     assert a.tolist() == [1.0, 0.0]
+
+
+@pytest.mark.parametrize("with_influence", [False, True])
+def test_integrate_on_floats_is_the_array_code_bit_for_bit(with_influence):
+    """The engine's float loop: activation_rate then euler_step, the same bits."""
+    rng = np.random.default_rng(int(with_influence))
+    for _ in range(2000):
+        n = 9
+        a = rng.random(n)
+        a[rng.random(n) < 0.2], a[rng.random(n) < 0.1] = 0.0, 1.0
+        on = rng.random(n) * rng.choice([0.1, 5.0, 40.0], n) * (rng.random(n) > 0.3)
+        off = rng.random(n) * rng.choice([0.1, 5.0, 40.0], n)
+        ts = rng.choice([1.0, 0.5], n)
+        infl = rng.choice([0.0, 3.0, -5.0, 2.0, -2.0], n) if with_influence else None
+        want = euler_step(a, activation_rate(a, on, off, ts, DYN, infl), DT)
+        got = integrate(
+            a.tolist(), on.tolist(), off.tolist(), ts.tolist(), DYN, DT, oct_pairs(infl)
+        )
+        assert np.array_equal(np.array(got), want)
