@@ -7,6 +7,11 @@ Runs an example (default examples/example1: physics, laser/IR, DD engine, record
 recognition; examples/office adds Monte Carlo localization and the executor) with a
 wall clock around every phase, then measures the laser both ways (vectorized vs
 one pymunk segment query per beam). Target: >= 200x real time (<= 125 us per tick).
+
+The whole run's wall and CPU time (``time.process_time``, steadier on a shared machine)
+are reported, and apart from them the one-off costs inside it: the hooks' start (the
+office's first plan, tens of milliseconds) and the close (the Parquet files), which do
+not grow with the simulated time, so that the per-tick figure of the loop shows too.
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ import argparse
 import math
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -50,6 +57,29 @@ def laser_both_ways(world, n: int = 400) -> tuple[float, float]:
     return vec, per_beam
 
 
+def _time_one_offs(parts: Any) -> dict[str, float]:
+    """Wall clocks around the hooks' ``on_start`` and the recorder's ``close``, filled in
+    during the run: costs that come once per run, whatever its simulated length."""
+    once = {"start": 0.0, "close": 0.0}
+
+    def timed(fn: Callable[..., Any], key: str) -> Callable[..., Any]:
+        def call(*args: Any, **kwargs: Any) -> Any:
+            t0 = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                once[key] += time.perf_counter() - t0
+
+        return call
+
+    for hook in parts.loop.hooks:
+        if getattr(hook, "on_start", None) is not None:
+            hook.on_start = timed(hook.on_start, "start")
+    if parts.loop.recorder is not None:
+        parts.loop.recorder.close = timed(parts.loop.recorder.close, "close")
+    return once
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -62,6 +92,7 @@ def main() -> None:
     args = ap.parse_args()
     scenario = load_scenario(EXAMPLES / args.example)
     best = None
+    cpu_best = math.inf
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(args.repeat):
             parts = build(
@@ -71,17 +102,26 @@ def main() -> None:
                 recognize=not args.no_recognition,
                 clock=time.perf_counter,
             )
-            t0 = time.perf_counter()
+            once = _time_one_offs(parts)
+            t0, c0 = time.perf_counter(), time.process_time()
             result = parts.loop.run(args.seconds)
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            cpu_best = min(cpu_best, cpu)
             if best is None or wall < best[0]:
-                best = (wall, result, parts)
-        wall, result, parts = best
+                best = (wall, result, parts, once)
+        wall, result, parts, once = best
         ticks = result.ticks
         print(
             f"closed loop, examples/{args.example}, seed {args.seed}: {result.time_s:.1f} s simulated "
             f"in {wall:.2f} s wall = {result.time_s / wall:.0f}x real time "
-            f"({wall / ticks * 1e6:.0f} us per tick, target <= 125; best of {args.repeat})"
+            f"({wall / ticks * 1e6:.0f} us per tick, target <= 125; best of {args.repeat}); "
+            f"CPU {cpu_best / ticks * 1e6:.0f} us per tick = {result.time_s / cpu_best:.0f}x"
+        )
+        loop_wall = wall - once["start"] - once["close"]
+        print(
+            f"  one-off: hooks' start {once['start'] * 1e3:.1f} ms (the office: its first plan), "
+            f"close {once['close'] * 1e3:.1f} ms; without them {loop_wall / ticks * 1e6:.0f} us "
+            f"per tick = {result.time_s / loop_wall:.0f}x real time"
         )
         names = {
             "laser": "sensing (laser + IR + bumpers)",

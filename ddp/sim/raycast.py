@@ -95,14 +95,17 @@ class RayCaster:
         wall rectangle through a face turned toward it).
         """
         px, py = x - self.ax, y - self.ay
-        s = np.clip((px * self.ex + py * self.ey) / self.len2, 0.0, 1.0)
+        s = px * self.ex
+        s += py * self.ey
+        s /= self.len2
+        np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)  # np.clip, without its overhead
         qx, qy = px - s * self.ex, py - s * self.ey
         reach = reach_m + margin_m
         keep = qx * qx + qy * qy < reach * reach
         if self.closed:
             keep &= px * self.nx + py * self.ny > -margin_m
-        near = np.flatnonzero(np.hypot(self.cx - x, self.cy - y) < reach + self.cr)
-        return self._prepare(np.flatnonzero(keep), near)
+        near = (np.hypot(self.cx - x, self.cy - y) < reach + self.cr).nonzero()[0]
+        return self._prepare(keep.nonzero()[0], near)
 
     def everything(self) -> Visible:
         """All edges and circles, no culling."""
@@ -111,13 +114,16 @@ class RayCaster:
     def _prepare(self, i: np.ndarray, near: np.ndarray) -> Visible:
         ex, ey, ax, ay = self.ex[i], self.ey[i], self.ax[i], self.ay[i]
         cx, cy = self.cx[near], self.cy[near]
+        m = len(i)
+        p = np.empty((2 * m, 2))
+        p[:m, 0], p[:m, 1], p[m:, 0], p[m:, 1] = ey, -ex, -ay, ax
+        circles = np.empty((len(near), 2))
+        circles[:, 0], circles[:, 1] = cx, cy
         return Visible(
-            np.ascontiguousarray(
-                np.vstack([np.column_stack([ey, -ex]), np.column_stack([-ay, ax])])
-            ).reshape(-1, 2),
+            p,
             (ax * ey - ay * ex)[:, None],
-            len(i),
-            np.column_stack([cx, cy]).reshape(-1, 2),
+            m,
+            circles,
             (cx * cx + cy * cy - self.r2[near])[:, None],
         )
 
@@ -137,18 +143,28 @@ class RayCaster:
         """
         vis = visible if visible is not None else self.everything()
         n = origins.shape[1]
-        best = np.array(np.broadcast_to(max_range, (n,)), dtype=float)
-        dx, dy = directions
-        ox, oy = origins
+        best = np.empty(n)
+        best[...] = max_range
+        dx, dy = directions[0], directions[1]
+        ox, oy = origins[0], origins[1]
         if vis.m:
+            # a few dozen edges by a hundred rays: numpy's per-call overhead counts, so
+            # the arrays are worked on in place
             m = vis.m
             q = vis.p @ directions  # rows 0..m-1: d x e; rows m..: a x d
             denom = q[:m]
             denom[denom == 0.0] = 1e-300  # parallel: t and u become huge, no hit
-            inv = 1.0 / denom
-            t = (vis.c - vis.p[:m] @ origins) * inv
-            u = (q[m:] - (ox * dy - oy * dx)) * inv
-            t[(u < -EDGE_TOL) | (u > 1.0 + EDGE_TOL) | (t <= 0.0)] = np.inf
+            inv = np.divide(1.0, denom, out=denom)
+            t = np.subtract(vis.c, vis.p[:m] @ origins)
+            t *= inv
+            cross = ox * dy
+            cross -= oy * dx
+            u = np.subtract(q[m:], cross, out=q[m:])
+            u *= inv
+            miss = u < -EDGE_TOL
+            miss |= u > 1.0 + EDGE_TOL
+            miss |= t <= 0.0
+            np.copyto(t, np.inf, where=miss)
             np.minimum(best, t.min(axis=0), out=best)
         if len(vis.circles):
             # |o + t d - c|^2 = r^2  ->  t^2 + 2 b t + cc' = 0 with b = d.(o - c)

@@ -13,6 +13,7 @@ plan, never the simulator's state; :class:`OfficeLocalization` is the office dom
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -52,6 +53,9 @@ def door_source(door: str, distance_m: float, pose_world: Sequence[float]) -> So
     return Source("localization", detail)
 
 
+SLACK_TOLERANCE_M = 1e-9  # far above the rounding of a distance of a few metres
+
+
 class Change(NamedTuple):
     """One door change: the robot came to a door (assert) or left it (retract)."""
 
@@ -74,6 +78,11 @@ class DoorLocalizer:
         self.exit_radius_m = exit_radius_m
         self._xy = np.array([[d.x, d.y] for d in self.doors], dtype=float).reshape(-1, 2)
         self.current: int | None = None
+        # nothing can change while the pose stays within _slack_m of _anchor (no door
+        # distance can cross a radius by more than the pose moved): most ticks cost one
+        # hypot instead of the distances to every door
+        self._anchor: tuple[float, float] | None = None
+        self._slack_m = 0.0
 
     @property
     def door(self) -> Door | None:
@@ -87,7 +96,11 @@ class DoorLocalizer:
         """Feed a pose estimate (x, y[, theta]); the At(door) changes it causes."""
         if not self.doors:
             return []
-        distances = np.hypot(self._xy[:, 0] - pose_world[0], self._xy[:, 1] - pose_world[1])
+        x, y = pose_world[0], pose_world[1]
+        anchor = self._anchor
+        if anchor is not None and math.hypot(x - anchor[0], y - anchor[1]) < self._slack_m:
+            return []
+        distances = np.hypot(self._xy[:, 0] - x, self._xy[:, 1] - y)
         nearest = int(np.argmin(distances))
         changes: list[Change] = []
         current = self.current
@@ -99,7 +112,27 @@ class DoorLocalizer:
                 changes.append(self._change(ChangeKind.RETRACT, current, distances))
             changes.append(self._change(ChangeKind.ASSERT, nearest, distances))
             self.current = nearest
+        self._anchor, self._slack_m = (x, y), self._slack(distances)
         return changes
+
+    def slack_from(self, x: float, y: float) -> float:
+        """How far the pose may move from (x, y) before an update could change anything."""
+        if not self.doors:
+            return math.inf
+        if self._anchor is None:
+            return -math.inf
+        return self._slack_m - math.hypot(x - self._anchor[0], y - self._anchor[1])
+
+    def _slack(self, distances: np.ndarray) -> float:
+        """How far the pose may move before a decision could differ: the current door
+        must stay within the exit radius, every other door outside the enter radius."""
+        others = distances.tolist()
+        slack = math.inf
+        if self.current is not None:
+            slack = self.exit_radius_m - others.pop(self.current)
+        if others:
+            slack = min(slack, min(others) - self.enter_radius_m)
+        return slack - SLACK_TOLERANCE_M
 
     def _change(self, kind: ChangeKind, index: int, distances: np.ndarray) -> Change:
         door = self.doors[index]
@@ -143,6 +176,10 @@ class OfficeLocalization:
             (name, RegionLocalizer(poly, room_margin_m, doors_of.get(name))) for name, poly in rooms
         ]
         self.pose_estimate: tuple[float, float, float] | None = None
+        # none of the door and region tests can change while the estimate stays within
+        # _slack_m of _anchor (the least slack of any of them, see slack_from)
+        self._anchor: tuple[float, float] | None = None
+        self._slack_m = 0.0
 
     def static_facts(self) -> list[Atom]:
         return self.doors.door_facts()
@@ -154,6 +191,10 @@ class OfficeLocalization:
         else:
             pose_world = tuple(float(v) for v in odometry_pose[:3])
         self.pose_estimate = pose_world
+        x, y = float(pose_world[0]), float(pose_world[1])
+        anchor = self._anchor
+        if anchor is not None and math.hypot(x - anchor[0], y - anchor[1]) < self._slack_m:
+            return []
         out: list[BeliefChange] = []
         for change in self.doors.update(pose_world):
             if change.kind == ChangeKind.ASSERT:
@@ -171,4 +212,9 @@ class OfficeLocalization:
                 where = {"region": name, "pose": [round(float(v), 4) for v in pose_world]}
                 source = Source("localization", where)
                 out.append(BeliefChange(ChangeKind.ASSERT, Atom("InRoom", (name,)), source))
+        watched = [self.doors, *(region for _, region in self.rooms)]
+        if self.corridor is not None:
+            watched.append(self.corridor)
+        self._anchor = (x, y)
+        self._slack_m = min(w.slack_from(x, y) for w in watched)
         return out

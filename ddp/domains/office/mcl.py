@@ -176,6 +176,14 @@ class MonteCarloLocalizer:
         self.fit = 0.0  # the best particle's mean log-likelihood per beam, last scan
         self._poor = 0
         self.recoveries = 0
+        # scratch for the end points of a scan, beams down and particles across (so that
+        # every array operation runs along the particles, not along a few dozen beams)
+        size = len(self.cos_b) * particles
+        self._fx, self._fy, self._ft = np.empty(size), np.empty(size), np.empty(size)
+        self._ci = np.empty(size, dtype=np.intp)
+        # cos and sin of the headings, kept while the headings stay as they are (between
+        # scans, and from the weighing to the estimate): (the array they are of, cos, sin)
+        self._trig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def update(
         self, odom: Sequence[float], laser_m: np.ndarray | None
@@ -206,23 +214,45 @@ class MonteCarloLocalizer:
             self._sense(np.asarray(laser_m, dtype=float)[self.beams])
             self._moved = (0.0, 0.0)
         w = self.w
+        sin_a, cos_a = self._sin_cos()
         self._filtered = self.estimate = (
             float(w @ self.x),
             float(w @ self.y),
-            math.atan2(float(w @ np.sin(self.a)), float(w @ np.cos(self.a))),
+            math.atan2(float(w @ sin_a), float(w @ cos_a)),
         )
         return self.estimate
 
+    def _sin_cos(self) -> tuple[np.ndarray, np.ndarray]:
+        """sin and cos of the particles' headings (computed once per change of them)."""
+        trig = self._trig
+        if trig is None or trig[0] is not self.a:
+            trig = self._trig = (self.a, np.sin(self.a), np.cos(self.a))
+        return trig[1], trig[2]
+
     def _move(self, fwd: float, side: float, turn: float, dist: float) -> None:
-        n, rng = self.n, self.rng
+        n = self.n
         s_trans = 0.03 * dist + 0.0005
         s_rot = 0.03 * abs(turn) + 0.01 * dist + 0.0003
-        f = fwd * self.k_dist + s_trans * rng.standard_normal(n)
-        lat = side * self.k_dist + s_trans * rng.standard_normal(n)
-        c, s = np.cos(self.a), np.sin(self.a)
-        self.x += c * f - s * lat
-        self.y += s * f + c * lat
-        self.a += turn * self.k_turn - self.drift * dist + s_rot * rng.standard_normal(n)
+        # one draw for the three noise terms: the same numbers as three draws of n, in order
+        noise = self.rng.standard_normal(3 * n)
+        n_fwd, n_lat, n_rot = noise[:n], noise[n : 2 * n], noise[2 * n :]
+        k = self.k_dist
+        f = fwd * k
+        f += np.multiply(s_trans, n_fwd, out=n_fwd)
+        lat = side * k
+        lat += np.multiply(s_trans, n_lat, out=n_lat)
+        s, c = self._sin_cos()
+        self._trig = None  # the headings change below
+        step = c * f
+        step -= np.multiply(s, lat, out=n_fwd)
+        self.x += step
+        np.multiply(s, f, out=step)
+        step += np.multiply(c, lat, out=n_fwd)
+        self.y += step
+        np.multiply(turn, self.k_turn, out=step)
+        step -= np.multiply(self.drift, dist, out=n_fwd)
+        step += np.multiply(s_rot, n_rot, out=n_rot)
+        self.a += step
 
     def _log_likelihood(self, d: np.ndarray) -> np.ndarray:
         """log(z_hit N(d; 0, sigma) + z_rand) of a distance to the map, unnormalized."""
@@ -230,15 +260,12 @@ class MonteCarloLocalizer:
 
     def _sense(self, ranges: np.ndarray) -> None:
         hit = ranges < self.max_m
-        if hit.sum() < 4:
+        if np.count_nonzero(hit) < 4:
             return
         r = ranges[hit]
         bx = self.laser_x_m + r * self.cos_b[hit]  # end points, body frame
         by = r * self.sin_b[hit]
-        c, s = np.cos(self.a)[:, None], np.sin(self.a)[:, None]
-        wx = self.x[:, None] + c * bx - s * by
-        wy = self.y[:, None] + s * bx + c * by
-        like = self.field.lookup(self._loglike, wx, wy).sum(axis=1)
+        like = self._scan_loglike(bx, by)
         self.fit = float(like.max()) / len(r)
         logw = np.log(self.w + 1e-300) + like
         logw -= logw.max()
@@ -252,6 +279,40 @@ class MonteCarloLocalizer:
             self._recover()
             self._poor = 0
 
+    def _scan_loglike(self, bx: np.ndarray, by: np.ndarray) -> np.ndarray:
+        """Each particle's log-likelihood of the end points (bx, by) (body frame).
+
+        The world end points x + c·bx − s·by, y + s·bx + c·by and their cells are those of
+        ``LikelihoodField.lookup``, operation by operation, but laid out beams × particles
+        in scratch arrays (inner loops of a few hundred, no temporaries); the sum over
+        the beams is taken particles × beams, as a plain lookup would."""
+        field, n, k = self.field, self.n, len(bx)
+        s, c = self._sin_cos()
+        bx, by = bx[:, None], by[:, None]
+        wx = self._fx[: k * n].reshape(k, n)
+        wy = self._fy[: k * n].reshape(k, n)
+        tmp = self._ft[: k * n].reshape(k, n)
+        np.add(self.x, np.multiply(c, bx, out=wx), out=wx)
+        np.subtract(wx, np.multiply(s, by, out=tmp), out=wx)
+        np.add(self.y, np.multiply(s, bx, out=wy), out=wy)
+        np.add(wy, np.multiply(c, by, out=tmp), out=wy)
+        # the cells of lookup: (v - v0) / resolution truncated toward zero, plus a border
+        # cell each side; clipping the row to [-1, ny] and the column to [-1, nx] before
+        # truncating gives the same integers, and row · (nx + 2) + column + (nx + 3) is
+        # exact in floats (a NaN, which lookup would send to the border, becomes an
+        # index out of range that take's "clip" sends to the border cell 0)
+        res = field.resolution_m
+        row = np.divide(np.subtract(wy, field.y0, out=wy), res, out=wy)
+        col = np.divide(np.subtract(wx, field.x0, out=wx), res, out=wx)
+        np.trunc(np.minimum(np.maximum(row, -1.0, out=row), field.ny, out=row), out=row)
+        np.trunc(np.minimum(np.maximum(col, -1.0, out=col), field.nx, out=col), out=col)
+        np.multiply(row, field.nx + 2, out=row)
+        np.add(row, col, out=row)
+        np.add(row, field.nx + 3, out=row)
+        cells = self._ci[: k * n].reshape(k, n)
+        np.copyto(cells, row, casting="unsafe")
+        return np.take(self._loglike, cells.T, mode="clip").sum(axis=1)
+
     def _recover(self) -> None:
         """Draw ``recovery_fraction`` of the particles anew around the weighted mean
         (weights equal again): the next scans weigh them against the rest."""
@@ -259,7 +320,9 @@ class MonteCarloLocalizer:
         k = max(1, round(self.recovery_fraction * n))
         idx = rng.choice(n, size=k, replace=False)
         ex, ey = float(w @ self.x), float(w @ self.y)
-        ea = math.atan2(float(w @ np.sin(self.a)), float(w @ np.cos(self.a)))
+        sin_a, cos_a = self._sin_cos()
+        ea = math.atan2(float(w @ sin_a), float(w @ cos_a))
+        self._trig = None  # some headings are drawn anew
         s_xy, s_a = self.recovery_sigma
         self.x[idx] = ex + s_xy * rng.standard_normal(k)
         self.y[idx] = ey + s_xy * rng.standard_normal(k)

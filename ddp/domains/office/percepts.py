@@ -9,6 +9,7 @@ can still turn to it and pass it once the laser no longer sees it.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -175,6 +176,12 @@ class OfficePerception:
         self.door: TrackedDoor | None = None
         self.passed_doors: list[tuple[float, float, int]] = []
         self._wander = 0.0
+        # per-tick constants of the spec and the parameters (both fixed for a robot)
+        self._ir_free_m = self.spec.ir_range_m - 0.03
+        self._half_width_m = self.spec.width_m / 2
+        self._refractory_ticks = round(self.params.door_refractory_s / dt_s)
+        self._memory_ticks = round(self.params.door_memory_s / dt_s)
+        self._wander_noise = self.params.wander_sigma * math.sqrt(dt_s)
 
     def forget_passed_doors(self) -> None:
         """End the refractory time of passed doors (e.g. when an operator asks to leave a room)."""
@@ -192,7 +199,7 @@ class OfficePerception:
         p.right_wall = rf < see and rr < see
         p.left_seen = self._left.update(1.0 if p.left_wall else 0.0)
         p.right_seen = self._right.update(1.0 if p.right_wall else 0.0)
-        free = self.spec.ir_range_m - 0.03
+        free = self._ir_free_m
         p.left_free = 1.0 if self._left_free.update(lf >= free and lr >= free) else 0.0
         p.right_free = 1.0 if self._right_free.update(rf >= free and rr >= free) else 0.0
         b = r.bumpers
@@ -202,8 +209,8 @@ class OfficePerception:
         if r.laser_fresh or self._scan is None:
             self._scan = self._laser_features(r.laser_m)
         front, avoid_dir, corr, openings, open_dir, open_free, lat_l, lat_r = self._scan
-        p.left_lat_m = lat_l - self.spec.width_m / 2  # side to the nearest thing (laser)
-        p.right_lat_m = lat_r - self.spec.width_m / 2
+        p.left_lat_m = lat_l - self._half_width_m  # side to the nearest thing (laser)
+        p.right_lat_m = lat_r - self._half_width_m
         p.front_m = front
         danger = front < q.danger_ahead_m or p.bump_front
         p.danger = danger
@@ -216,9 +223,9 @@ class OfficePerception:
         k = self.tick % 400
         if k == 0 or not len(self._normals):
             self._normals = self.rng.standard_normal(400)
-        self._wander += -self._wander * dt / q.wander_tau_s + q.wander_sigma * math.sqrt(
-            dt
-        ) * float(self._normals[k])
+        self._wander += -self._wander * dt / q.wander_tau_s + self._wander_noise * float(
+            self._normals[k]
+        )
         p.random_direction = max(-1.0, min(1.0, self._wander))
         ox, oy = r.odometry[0], r.odometry[1]
         still = self._progress.update(ox, oy) and self._progress.displacement_m < q.stuck_m
@@ -286,17 +293,17 @@ class OfficePerception:
     def _detect(self, rng_m: np.ndarray, bx: np.ndarray, by: np.ndarray) -> list[tuple]:
         """Openings between a range jump up and the next jump down (body frame)."""
         q = self.params
-        d = np.diff(rng_m)
-        ups = np.flatnonzero(d > 0.5)
+        d = rng_m[1:] - rng_m[:-1]  # np.diff
+        ups = (d > 0.5).nonzero()[0]  # np.flatnonzero, without its wrappers
         if not len(ups):
             return []
-        downs = np.flatnonzero(d < -0.5)
+        downs = (d < -0.5).nonzero()[0].tolist()
         found = []
         for i in ups.tolist():
-            later = downs[downs > i]
-            if not len(later):
+            later = bisect.bisect_right(downs, i)  # the first jump down after i
+            if later == len(downs):
                 break
-            j = int(later[0])
+            j = downs[later]
             ax, ay = float(bx[i]), float(by[i])
             cx, cy = float(bx[j + 1]), float(by[j + 1])
             width = math.hypot(cx - ax, cy - ay)
@@ -321,8 +328,9 @@ class OfficePerception:
         p, q = self.p, self.params
         ox, oy, oa = r.odometry
         c, s = math.cos(oa), math.sin(oa)
-        refractory = round(q.door_refractory_s / self.dt_s)
-        self.passed_doors = [d for d in self.passed_doors if self.tick - d[2] < refractory]
+        if self.passed_doors:
+            refractory = self._refractory_ticks
+            self.passed_doors = [d for d in self.passed_doors if self.tick - d[2] < refractory]
         for ax, ay, cx, cy, width in openings:
             mx, my = (ax + cx) / 2, (ay + cy) / 2
             wx, wy = ox + c * mx - s * my, oy + s * mx + c * my
@@ -354,8 +362,7 @@ class OfficePerception:
                 self.door = TrackedDoor(wx, wy, nwx, nwy, width, self.tick)
                 self._abeam.value = False  # a new door: not on a level with it yet
         door = self.door
-        memory = round(q.door_memory_s / self.dt_s)
-        if door is not None and self.tick - door.last_seen_tick > memory:
+        if door is not None and self.tick - door.last_seen_tick > self._memory_ticks:
             door = self.door = None
         if door is not None and self._behind(door, ox, oy, c, s):
             door = self.door = None  # driven past without entering: forget it
