@@ -402,7 +402,9 @@ class SimRobot:
             self._v = min(self._v, 0.0) if bumps[0] or bumps[1] else self._v
 
     def _update_odometry(self) -> None:
-        x, y, a = self.body.position.x, self.body.position.y, self.body.angle
+        body = self.body
+        x, y = body.position  # one pymunk call (each read builds a vector)
+        a = body.angle
         lx, ly, la = self._last
         self._last = (x, y, a)
         dth = a - la
@@ -423,7 +425,8 @@ class SimRobot:
         """Laser (beams from right to left; a new scan at ``laser_hz``), IR side ranges
         (new at ``ir_hz``), bumpers and odometry (every tick)."""
         body = self.body
-        x, y, a = body.position.x, body.position.y, body.angle
+        x, y = body.position
+        a = body.angle
         c, s = math.cos(a), math.sin(a)
         n = self.noise
         tick = self.world.tick
