@@ -20,6 +20,7 @@ from typing import Any
 from ddp.errors import OUTPUT_ERRNOS, DDPError, InputError, OutputError
 from ddp.executive.deliberation import Deliberation, DeliberationConfig
 from ddp.executive.localization import Setting
+from ddp.runfiles import robot_file
 from ddp.runtime.behavior import BehaviorDefinitionError
 from ddp.runtime.engine import Engine
 from ddp.runtime.events import EventLog
@@ -239,55 +240,96 @@ def build(
     factory, perception_cls = behaviors_of(scenario)
     world = World(arena, seed=seed, noise=noise, start=start)
     try:
-        perception = (
-            perception_cls(spec=world.spec, seed=seed, dt_s=world.dt_s)
-            if perception_cls is not None
-            else None
-        )
-        try:
-            behaviors = factory(**scenario.behaviors.params)
-            engine = Engine(behaviors, perception, dt_s=world.dt_s)
-        except BehaviorDefinitionError as exc:
-            raise _behaviors_error(scenario, exc) from None
-        run_dir.mkdir(parents=True, exist_ok=True)
-        recorder = (
-            Recorder(run_dir, engine.behavior_names, [r.name for r in arena.rooms])
-            if record
-            else None
-        )
-        loop = ClosedLoop(
+        parts, _ = assemble_robot(
+            scenario,
             world,
-            engine,
-            recorder,
-            events=EventLog(run_dir / "facts.jsonl"),
-            run_dir=run_dir,
-            scenario=scenario,
+            floor_plan,
+            run_dir,
+            sections,
+            skip,
+            recognize,
+            record,
+            factory,
+            perception_cls,
+            seed,
+            start,
             clock=clock,
         )
-        loop.state.on_event = on_event
-        parts = Parts(
-            scenario, world, engine, loop, run_dir, seed, warnings=list(scenario.warnings)
-        )
-        if recognize and scenario.chronicles:
-            parts.recognition = RecognitionHook(
-                scenario.chronicles, engine.behavior_names, world.dt_s
-            )
-            loop.add_hook(parts.recognition)
-        if scenario.section(DELIBERATION) is not None and DELIBERATION not in skip:
-            p = floor_plan.start(start)
-            setting = Setting(floor_plan, world.spec, (p.x, p.y, p.heading_rad), seed)
-            parts.deliberation = _deliberation(scenario, loop, parts.recognition, setting)
-            loop.add_hook(parts.deliberation)
-        for section in sections.values():
-            if section.hooks is not None:
-                for hook in section.hooks(scenario, loop):
-                    loop.add_hook(hook)
+        parts.loop.state.on_event = on_event
         for hook in hooks:
-            loop.add_hook(hook)
+            parts.loop.add_hook(hook)
     except BaseException:
         world.close()
         raise
     return parts
+
+
+def assemble_robot(
+    scenario: Scenario,
+    sim: Any,
+    floor_plan: Any,
+    run_dir: Path,
+    sections: dict[str, Any],
+    skip: set[str],
+    recognize: bool,
+    record: bool,
+    factory: Callable[..., list],
+    perception_cls: Callable[..., Any] | None,
+    seed: int,
+    start: str,
+    robot: str | None = None,
+    extra_signals: Iterable[str] = (),
+    clock: Callable[[], float] | None = None,
+) -> tuple[Parts, Any]:
+    """One robot's closed loop on ``sim`` (the world of a single robot, or one
+    :class:`~ddp.sim.world.SimRobot` of a team): its behaviors and sensor filters (seeded
+    by ``seed``), engine, recorder (``extra_signals`` after the activations), event log,
+    recognizer, deliberation (from the pose ``start``) and the domain's hooks; ``robot``
+    names its files. The parts and the perception."""
+    dt_s = sim.dt_s
+    perception = (
+        perception_cls(spec=sim.spec, seed=seed, dt_s=dt_s) if perception_cls is not None else None
+    )
+    try:
+        engine = Engine(factory(**scenario.behaviors.params), perception, dt_s=dt_s)
+    except BehaviorDefinitionError as exc:
+        raise _behaviors_error(scenario, exc) from None
+    run_dir.mkdir(parents=True, exist_ok=True)
+    recorder = (
+        Recorder(
+            run_dir,
+            [*engine.behavior_names, *extra_signals],
+            [r.name for r in sim.arena.rooms],
+            robot=robot,
+        )
+        if record
+        else None
+    )
+    loop = ClosedLoop(
+        sim,
+        engine,
+        recorder,
+        events=EventLog(run_dir / robot_file("facts.jsonl", robot)),
+        run_dir=run_dir,
+        scenario=scenario,
+        clock=clock,
+    )
+    parts = Parts(scenario, sim, engine, loop, run_dir, seed, warnings=list(scenario.warnings))
+    if recognize and scenario.chronicles:
+        parts.recognition = RecognitionHook(scenario.chronicles, engine.behavior_names, dt_s)
+        loop.add_hook(parts.recognition)
+    if scenario.section(DELIBERATION) is not None and DELIBERATION not in skip:
+        p = floor_plan.start(start)
+        setting = Setting(floor_plan, sim.spec, (p.x, p.y, p.heading_rad), seed)
+        parts.deliberation = _deliberation(
+            scenario, loop, parts.recognition, setting, robot_file("plan.jsonl", robot)
+        )
+        loop.add_hook(parts.deliberation)
+    for name, section in sections.items():
+        if section.hooks is not None and scenario.section(name) is not None:
+            for hook in section.hooks(scenario, loop):
+                loop.add_hook(hook)
+    return parts, perception
 
 
 def _behaviors_error(scenario: Scenario, exc: BehaviorDefinitionError) -> InputError:
@@ -372,12 +414,7 @@ def trial_build(scenario: Scenario, seed: int | None = None, **overrides: Any) -
     """Assemble the closed loop once in a temporary directory and take it apart again:
     every error :func:`build` raises is raised here, and nothing is written where the run
     will be (``ddp check``, and a run that replaces an earlier one). The warnings."""
-    trial = replace(
-        scenario,
-        overrides={k: dict(v) for k, v in scenario.overrides.items()},
-        override_sources={k: dict(v) for k, v in scenario.override_sources.items()},
-        warnings=list(scenario.warnings),
-    )
+    trial = scenario.copy()
     overrides["record"] = False
     with tempfile.TemporaryDirectory(prefix="ddp-trial-") as tmp:
         parts = build(trial, scenario.seed if seed is None else seed, Path(tmp), **overrides)

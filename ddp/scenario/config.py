@@ -55,7 +55,7 @@ from __future__ import annotations
 import importlib
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -166,6 +166,19 @@ class Scenario:
     @property
     def folder(self) -> Path:
         return self.path.parent
+
+    def copy(self, **changes: Any) -> Scenario:
+        """A copy whose overrides and warnings change without touching this one's
+        (``changes``: fields to replace, e.g. a robot's ``start``)."""
+        return replace(
+            self,
+            **{
+                "overrides": {k: dict(v) for k, v in self.overrides.items()},
+                "override_sources": {k: dict(v) for k, v in self.override_sources.items()},
+                "warnings": list(self.warnings),
+                **changes,
+            },
+        )
 
     @property
     def data(self) -> dict[str, Any]:

@@ -21,21 +21,15 @@ from typing import Any
 from ddp.errors import OUTPUT_ERRNOS, InputError, OutputError
 from ddp.executive.localization import Setting
 from ddp.runfiles import robot_file
-from ddp.runtime.behavior import BehaviorDefinitionError
-from ddp.runtime.engine import Engine
-from ddp.runtime.events import EventLog
 from ddp.runtime.loop import ClosedLoop, RunStatus, graceful_interrupts
-from ddp.runtime.recognition_hook import RecognitionHook
-from ddp.runtime.recorder import Recorder
 from ddp.runtime.team import LinkSettings, TeamLink
 from ddp.runtime.team_loop import Member, TeamLoop, TeamResult
 from ddp.scenario.assembly import (
     DELIBERATION,
     Parts,
-    _behaviors_error,
-    _deliberation,
     _generate_problem,
     _reason,
+    assemble_robot,
     behaviors_of,
 )
 from ddp.scenario.config import RobotEntry, Scenario
@@ -48,13 +42,7 @@ from ddp.sim.world import SimRobot, World
 def robot_scenario(scenario: Scenario, entry: RobotEntry) -> Scenario:
     """The scenario as one robot sees it: its start pose and its own sections' keys
     (errors in them point at the robot's entry)."""
-    sc = replace(
-        scenario,
-        overrides={k: dict(v) for k, v in scenario.overrides.items()},
-        override_sources={k: dict(v) for k, v in scenario.override_sources.items()},
-        warnings=[],
-        start=entry.start,
-    )
+    sc = scenario.copy(warnings=[], start=entry.start)
     for section, values in entry.sections.items():
         for key, value in values.items():
             sc.override(section, key, value, source=entry.source(section))
@@ -292,61 +280,38 @@ def _robot(
     recognize: bool,
     record: bool,
 ) -> tuple[Parts, Member]:
-    """One robot's loop: its behaviors (the domain's team inventory), recorder, event log,
-    recognizer, deliberation and the domain's hooks, as for a single robot."""
-    domain = sc.domain
-    team = domain.team
-    name = sim.name
+    """One robot's loop, as for a single robot (:func:`assemble_robot`), with the domain's
+    team inventory and sensor filters, its own seed and files, and its side of the link."""
+    team = sc.domain.team
     factory, perception_cls = behaviors_of(sc)
     if team is not None and sc.behaviors.module is None:
         factory = team.behaviors
     if team is not None and sc.behaviors.perception is None:
         perception_cls = team.perception
-    robot_seed = (seed + 1_000_003 * k) % 2**32
-    perception = (
-        perception_cls(spec=sim.spec, seed=robot_seed, dt_s=world.dt_s)
-        if perception_cls is not None
-        else None
-    )
-    try:
-        engine = Engine(factory(**sc.behaviors.params), perception, dt_s=world.dt_s)
-    except BehaviorDefinitionError as exc:
-        raise _behaviors_error(sc, exc) from None
+    name = sim.name
     extra = [*link.exports[name], *link.received_names(name)] if link is not None else []
-    run_dir.mkdir(parents=True, exist_ok=True)
-    recorder = (
-        Recorder(
-            run_dir,
-            [*engine.behavior_names, *extra],
-            [r.name for r in world.arena.rooms],
-            robot=name,
-        )
-        if record
-        else None
-    )
-    loop = ClosedLoop(
-        sim,  # type: ignore[arg-type]
-        engine,
-        recorder,
-        events=EventLog(run_dir / robot_file("facts.jsonl", name)),
-        run_dir=run_dir,
-        scenario=sc,
-    )
-    parts = Parts(sc, sim, engine, loop, run_dir, seed)  # type: ignore[arg-type]
-    if recognize and sc.chronicles:
-        parts.recognition = RecognitionHook(sc.chronicles, engine.behavior_names, world.dt_s)
-        loop.add_hook(parts.recognition)
+    robot_seed = (seed + 1_000_003 * k) % 2**32
     floor_plan = load_arena(sc.arena_file)
-    p = floor_plan.start(sc.start)
-    setting = Setting(floor_plan, sim.spec, (p.x, p.y, p.heading_rad), robot_seed)
-    if sc.section(DELIBERATION) is not None and DELIBERATION not in skip:
-        parts.deliberation = _deliberation(
-            sc, loop, parts.recognition, setting, robot_file("plan.jsonl", name)
-        )
-        loop.add_hook(parts.deliberation)
-    for section_name, section in sections.items():
-        if section.hooks is not None and sc.section(section_name) is not None:
-            for hook in section.hooks(sc, loop):
-                loop.add_hook(hook)
-    member = Member(name, loop, team.member(setting, perception, name, names) if team else None)
-    return parts, member
+    parts, perception = assemble_robot(
+        sc,
+        sim,
+        floor_plan,
+        run_dir,
+        sections,
+        skip,
+        recognize,
+        record,
+        factory,
+        perception_cls,
+        robot_seed,
+        sc.start,
+        robot=name,
+        extra_signals=extra,
+    )
+    parts.seed = seed
+    member = None
+    if team is not None:
+        p = floor_plan.start(sc.start)
+        setting = Setting(floor_plan, sim.spec, (p.x, p.y, p.heading_rad), robot_seed)
+        member = team.member(setting, perception, name, names)
+    return parts, Member(name, parts.loop, member)
