@@ -87,7 +87,7 @@ CHECKERS: dict[str, Callable[[Path], str]] = {
 
 
 @click.command(name="check")
-@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.argument("files", nargs=-1, required=True, type=click.Path())
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON object per file.")
 def check(files: tuple[str, ...], as_json: bool) -> int:
     """Validate FILES; exit 0 if all are well formed, 2 if any is not (each bad file's
@@ -95,9 +95,15 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
 
     The kind of a file is its suffix: .chr chronicles (the files together, too: no name
     twice), .toml arenas and scenario files, .txt influence matrices, .pddl PDDL, .lp
-    belief rules.
+    belief rules. A scenario folder stands for its scenario.toml (as for ddp run).
     """
-    names: list[Path] = [Path(f) for f in files]
+    # a scenario folder (as ddp run takes it): its scenario.toml
+    names: list[Path] = [
+        Path(f) / "scenario.toml"
+        if Path(f).is_dir() and (Path(f) / "scenario.toml").is_file()
+        else Path(f)
+        for f in files
+    ]
     failed = False
 
     def report(path: Path, exc: InputError) -> None:
@@ -146,6 +152,8 @@ def check(files: tuple[str, ...], as_json: bool) -> int:
 
 
 def _check_one(path: Path) -> str:
+    if path.is_dir():
+        raise InputError(path, "a folder without scenario.toml (ddp check takes files)")
     checker = CHECKERS.get(path.suffix.lower())
     if checker is None:
         known = ", ".join(sorted(CHECKERS))

@@ -415,3 +415,10 @@ def test_plot_never_overwrites_a_run_picture_and_uses_the_run_facts(runs, capsys
     live = json.loads((run_dir / "run.json").read_text())["summary"]["robots"]["r2"]
     assert f"{len(live['recognized'])} occurrences" in capsys.readouterr().out
     assert out.is_file()
+
+
+def test_check_takes_a_scenario_folder(capsys, tmp_path):
+    assert main(["check", str(EXAMPLE)]) == 0
+    assert "scenario 'two_robots'" in capsys.readouterr().out
+    assert main(["check", str(tmp_path)]) == 2
+    assert "a folder without scenario.toml" in capsys.readouterr().err
