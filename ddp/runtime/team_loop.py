@@ -88,12 +88,6 @@ class TeamLoop:
         self.members = list(members)
         self.link = link
 
-    def record_names(self, member: Member) -> list[str]:
-        """The columns a member records after its activations: own exports, received."""
-        if self.link is None:
-            return []
-        return [*self.link.exports[member.name], *self.link.received_names(member.name)]
-
     def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> TeamResult:
         """Run for ``seconds`` of simulated time or until every robot has stopped.
 
@@ -153,8 +147,8 @@ class TeamLoop:
                     self._record(m, robot, tick, time_s)
                     if not m.finished and (st.stop_reason is not None or first.interrupted):
                         if m.result is None:  # done: when, and why
-                            status = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
-                            m.result = LoopResult(tick, time_s, status, st.stop_reason, {})
+                            done = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
+                            m.result = LoopResult(tick, time_s, done, st.stop_reason, {})
                         if first.interrupted or self._clear(m, st, tick):
                             self._stop(m)
                 if progress is not None and tick % 40 == 0:

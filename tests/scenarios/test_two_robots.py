@@ -422,3 +422,34 @@ def test_check_takes_a_scenario_folder(capsys, tmp_path):
     assert "scenario 'two_robots'" in capsys.readouterr().out
     assert main(["check", str(tmp_path)]) == 2
     assert "a folder without scenario.toml" in capsys.readouterr().err
+
+
+def test_a_run_cut_by_time_is_completed_while_a_robot_done_is_stopped(tmp_path):
+    out = tmp_path / "run"
+    assert (
+        main(
+            [
+                "run",
+                str(EXAMPLE),
+                "--seed",
+                "0",
+                "--seconds",
+                "150",
+                "--out",
+                str(out),
+                "--quiet",
+                "--no-plots",
+            ]
+        )
+        == 1
+    )
+    meta = json.loads((out / "run.json").read_text())
+    robots = meta["summary"]["robots"]
+    assert meta["status"] == "completed" and meta["seconds"] == pytest.approx(150.0)
+    done = [r for r, s in robots.items() if s["goal_status"] == "reached"]
+    assert done and all(
+        robots[r]["status"] == "stopped" and robots[r]["time_s"] < 150 for r in done
+    )
+    assert any(
+        s["goal_status"] != "reached" and s["status"] == "completed" for s in robots.values()
+    )
