@@ -175,12 +175,16 @@ class Parts:
         """Take apart a loop that will not run (a trial build): close the world and the
         event logs, release the directory."""
         try:
-            self.loop.state.events.close()
-            if self.deliberation is not None and self.deliberation.plan_log is not None:
-                self.deliberation.plan_log.close()
+            self.close_logs()
         finally:
             self.world.close()
             self.release()
+
+    def close_logs(self) -> None:
+        """Close the event log and the plan log (a loop that will not run)."""
+        self.loop.state.events.close()
+        if self.deliberation is not None and self.deliberation.plan_log is not None:
+            self.deliberation.plan_log.close()
 
     def ticks(self, seconds: float | None = None) -> int:
         secs = float(seconds if seconds is not None else self.scenario.seconds)

@@ -168,9 +168,7 @@ class TeamParts:
         """Take apart a team that will not run (a trial build)."""
         try:
             for parts in self.robots:
-                parts.loop.state.events.close()
-                if parts.deliberation is not None and parts.deliberation.plan_log is not None:
-                    parts.deliberation.plan_log.close()
+                parts.close_logs()
         finally:
             self.world.close()
             self.release()

@@ -55,6 +55,16 @@ def separation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.max(gaps, axis=0)
 
 
+def gaps(run_dir: Path) -> np.ndarray:
+    """Per tick, the gap between r1's and r2's rectangles by ground truth."""
+    a, b = truth(run_dir, "r1"), truth(run_dir, "r2")
+    n = min(a.height, b.height)
+    return separation(
+        corners(a["x"].to_numpy()[:n], a["y"].to_numpy()[:n], a["theta"].to_numpy()[:n]),
+        corners(b["x"].to_numpy()[:n], b["y"].to_numpy()[:n], b["theta"].to_numpy()[:n]),
+    )
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     out = {}
@@ -90,13 +100,9 @@ def test_both_errands_are_done_in_the_right_rooms(runs, seed):
 @pytest.mark.parametrize("seed", SEEDS)
 def test_the_robots_never_touch(runs, seed):
     _, run_dir = runs[seed]
-    a, b = truth(run_dir, "r1"), truth(run_dir, "r2")
-    n = min(a.height, b.height)
-    gap = separation(
-        corners(a["x"].to_numpy()[:n], a["y"].to_numpy()[:n], a["theta"].to_numpy()[:n]),
-        corners(b["x"].to_numpy()[:n], b["y"].to_numpy()[:n], b["theta"].to_numpy()[:n]),
-    )
-    assert gap.min() > 0.01, f"closest {gap.min():.3f} m at t={a['time'][int(gap.argmin())]}"
+    gap = gaps(run_dir)
+    t = truth(run_dir, "r1")["time"]
+    assert gap.min() > 0.01, f"closest {gap.min():.3f} m at t={t[int(gap.argmin())]}"
     assert json.loads((run_dir / "run.json").read_text())["summary"]["robot_contacts"] == 0
 
 
@@ -371,13 +377,7 @@ def test_two_robots_sent_to_the_same_room_take_turns(tmp_path, seed):
     )
     meta = json.loads((tmp_path / "run" / "run.json").read_text())
     assert rc == 0, meta["summary"]["stop_reason"]
-    a, b = truth(tmp_path / "run", "r1"), truth(tmp_path / "run", "r2")
-    n = min(a.height, b.height)
-    gap = separation(
-        corners(a["x"].to_numpy()[:n], a["y"].to_numpy()[:n], a["theta"].to_numpy()[:n]),
-        corners(b["x"].to_numpy()[:n], b["y"].to_numpy()[:n], b["theta"].to_numpy()[:n]),
-    )
-    assert gap.min() > 0.01
+    assert gaps(tmp_path / "run").min() > 0.01
     for robot in ("r1", "r2"):
         assert truth(tmp_path / "run", robot)["region"][-1] == "roomb"
 
