@@ -5,7 +5,10 @@ and plan.jsonl event and the last row of the activation and truth logs, with the
 that measure wall time (a planner call's ``seconds``) or name local paths removed. The
 files in ``tests/data/golden/`` were recorded from the release before the code was
 restructured (``python tests/golden/golden.py record``); the test compares a fresh run
-with them, so a move of code that changes any decision, event or trajectory shows.
+with them, so a move of code that changes any decision, event or trajectory shows. The
+mail-delivery files were recorded again when Monte Carlo localization came to update
+only after 0.2 m or 0.2 rad of motion (the same events and decisions; the robot's pose
+estimate differs by millimetres, and the runs end within a tick of the earlier ones).
 """
 
 from __future__ import annotations

@@ -16,7 +16,10 @@ know of is just unexplained range):
   surface; a precomputed grid holds each cell's distance to the nearest one, so weighing
   all particles is one array lookup (no ray casting per particle). A mixture with a
   uniform term keeps unmapped obstacles from ruining a particle;
-- **resampling**: low-variance, when the effective sample size falls below half.
+- **resampling**: low-variance, when the effective sample size falls below half;
+- **when**: with the first scan after 0.2 m or 0.2 rad of motion since the last update
+  (AMCL's rule): scans from about the same pose are not independent evidence, and
+  weighing each of them makes the particles overconfident.
 
 The estimate is the weighted mean. Everything is seeded: a run is reproducible.
 
@@ -135,6 +138,8 @@ class MonteCarloLocalizer:
         lost_after: int = 3,
         recovery_fraction: float = 0.25,
         recovery_sigma: tuple[float, float] = (0.3, 0.25),
+        update_min_m: float = 0.2,
+        update_min_rad: float = 0.2,
     ) -> None:
         self.field = field
         self.rng = np.random.default_rng([seed, 23])
@@ -160,8 +165,9 @@ class MonteCarloLocalizer:
         # then costs a lookup per end point, no exp or log)
         off_grid = float(self._log_likelihood(np.array(field.cap_m)))
         self._loglike = LikelihoodField.padded(self._log_likelihood(field.grid), off_grid)
-        self._odom: tuple[float, float, float] | None = None
-        self._moved = (0.0, 0.0)  # distance, turn since the last sensor update
+        self._odom: tuple[float, float, float] | None = None  # at the last update
+        self.update_min_m = update_min_m
+        self.update_min_rad = update_min_rad
         self.estimate = self._filtered = (x, y, a)  # the estimate at the last scan
         self.updates = 0
         # lost: even the best particle explains the scan poorly (mean log-likelihood per
@@ -190,29 +196,26 @@ class MonteCarloLocalizer:
     ) -> tuple[float, float, float]:
         """The estimate (x, y, theta), world frame, for this tick's odometry pose.
 
-        With a fresh scan (``laser_m``), the particles move by the odometry increment
-        since the last scan and are weighed (once the robot moved 5 cm or turned 3°);
-        between scans the last estimate is carried on by the odometry increment alone,
-        so the filter costs nothing on the ticks without a scan.
+        The filter updates only with a fresh scan (``laser_m``) once the robot has moved
+        ``update_min_m`` or turned ``update_min_rad`` since its last update (as AMCL
+        does: scans from about the same pose add little, and weighing them over and over
+        makes the particles overconfident): the particles then move by the whole odometry
+        increment since that update and are weighed. Otherwise the last estimate is
+        carried on by the odometry increment alone, which costs nothing.
         """
         ox, oy, oa = float(odom[0]), float(odom[1]), float(odom[2])
         if self._odom is None:
             self._odom = (ox, oy, oa)
             return self.estimate
         fwd, side, turn = _increment(self._odom, (ox, oy, oa))
-        if laser_m is None:  # carry the last estimate on by the odometry
-            ex, ey, ea = self._filtered
+        dist = math.hypot(fwd, side)
+        if laser_m is None or (dist <= self.update_min_m and abs(turn) <= self.update_min_rad):
+            ex, ey, ea = self._filtered  # carry the last estimate on by the odometry
             c, s = math.cos(ea), math.sin(ea)
             return (ex + c * fwd - s * side, ey + s * fwd + c * side, ea + turn)
         self._odom = (ox, oy, oa)
-        dist = math.hypot(fwd, side)
-        if dist > 1e-9 or abs(turn) > 1e-9:
-            self._move(fwd, side, turn, dist)
-            d, t = self._moved
-            self._moved = (d + dist, t + abs(turn))
-        if self._moved[0] > 0.05 or self._moved[1] > 0.05:
-            self._sense(np.asarray(laser_m, dtype=float)[self.beams])
-            self._moved = (0.0, 0.0)
+        self._move(fwd, side, turn, dist)
+        self._sense(np.asarray(laser_m, dtype=float)[self.beams])
         w = self.w
         sin_a, cos_a = self._sin_cos()
         self._filtered = self.estimate = (

@@ -80,3 +80,49 @@ def test_move_is_the_plain_motion_update():
         plain_move(ref, fwd, side, turn, dist)
         for key in "xya":
             assert np.array_equal(getattr(m, key), getattr(ref, key))
+
+
+def scan_from(m: MonteCarloLocalizer, x: float, y: float, a: float) -> np.ndarray:
+    """The ranges of a scan from (x, y, a) in the box (every beam; plain ray geometry)."""
+    ang = a + ANGLES
+    ox, oy = x + m.laser_x_m * np.cos(a), y + m.laser_x_m * np.sin(a)
+    c, s = np.cos(ang), np.sin(ang)
+    with np.errstate(divide="ignore"):
+        tx = np.where(c > 0, (6.0 - ox) / c, np.where(c < 0, -ox / c, np.inf))
+        ty = np.where(s > 0, (4.0 - oy) / s, np.where(s < 0, -oy / s, np.inf))
+    return np.minimum(np.minimum(tx, ty), 3.99)
+
+
+@pytest.mark.parametrize("step", [(0.011, 0.0), (0.0, 0.011)])  # driving, turning on the spot
+def test_the_filter_updates_only_after_enough_motion(step):
+    m = localizer()
+    m.update((1.0, 1.0, 0.3), None)  # the first odometry pose: the reference
+    ds, da = step
+    x, y, a, updates = 1.0, 1.0, 0.3, []
+    for _ in range(60):
+        x, y, a = x + ds * np.cos(a), y + ds * np.sin(a), a + da
+        m.update((x, y, a), scan_from(m, x, y, a))
+        updates.append(m.updates)
+    # an update after each 0.2 m or 0.2 rad since the last one (the 19th step, the 38th)
+    threshold = m.update_min_m if ds else m.update_min_rad
+    first = int(threshold / max(ds, da)) + 1
+    assert first == 19
+    assert updates[: first - 1] == [0] * (first - 1)
+    assert updates[first - 1] == 1 and updates[2 * first - 1] == 2
+    assert max(updates) == 60 // first
+
+
+def test_between_updates_the_estimate_follows_the_odometry():
+    m = localizer()
+    m.update((1.0, 1.0, 0.3), None)
+    before = m.estimate
+    est = m.update((1.05, 1.0, 0.3), scan_from(m, 1.05, 1.0, 0.3))  # 5 cm: no update
+    assert m.updates == 0
+    # the increment 0.05 m along x, in the frame of the last odometry pose (heading 0.3)
+    fwd, side = 0.05 * np.cos(0.3), -0.05 * np.sin(0.3)
+    ea = before[2]
+    want = (
+        before[0] + np.cos(ea) * fwd - np.sin(ea) * side,
+        before[1] + np.sin(ea) * fwd + np.cos(ea) * side,
+    )
+    assert est[:2] == pytest.approx(want, abs=1e-12)
