@@ -11,12 +11,19 @@ for files, timeouts and results) with the translation done in-process
 A failed translation becomes a search command that prints the message and exits with the
 driver's exit code, so unified-planning reports the failure like the driver's
 (``INTERNAL_ERROR``, ``MEMOUT``), not as "no plan".
+
+The plan file (one ``(action args)`` line per step, ``;`` comments) is read back as
+unified-planning's reader reads a sequential plan, without building the reader: its PDDL
+grammar costs about 10 ms a call, a fifth of a replanning step.
 """
 
 from __future__ import annotations
 
+import re
 import shlex
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from up_fast_downward.fast_downward import FastDownwardPDDLPlanner
 
@@ -32,6 +39,8 @@ from ddp.planning.fd_translate import (  # noqa: F401 - the translator's names, 
 )
 
 NAME = "fast-downward-inprocess"
+_STEP = re.compile(r"^\s*\(\s*([\w?-]+)((\s+[\w?-]+)*)\s*\)\s*$")  # unified-planning's
+_SKIP = re.compile(r"^\s*(;.*)?$")
 
 
 class InProcessFastDownward(FastDownwardPDDLPlanner):
@@ -44,6 +53,28 @@ class InProcessFastDownward(FastDownwardPDDLPlanner):
     @property
     def name(self) -> str:
         return NAME
+
+    def _plan_from_str(
+        self, problem: Any, plan_str: str, get_item_named: Callable[[str], Any]
+    ) -> Any:
+        """The sequential plan of FD's plan file; anything else (a line that is not a
+        step, a name that is not the problem's) goes to unified-planning's reader, which
+        raises its own error."""
+        from unified_planning.model import Action, Object
+        from unified_planning.plans import ActionInstance, SequentialPlan
+
+        steps = []
+        for line in plan_str.splitlines():
+            if _SKIP.match(line):
+                continue
+            step = _STEP.match(line.lower())
+            action = get_item_named(step.group(1)) if step else None
+            args = [get_item_named(a) for a in step.group(2).split()] if step else []
+            if not isinstance(action, Action) or not all(isinstance(a, Object) for a in args):
+                return super()._plan_from_str(problem, plan_str, get_item_named)
+            objects = problem.environment.expression_manager.ObjectExp
+            steps.append(ActionInstance(action, tuple(objects(a) for a in args)))
+        return SequentialPlan(steps)
 
     def _get_cmd(self, domain_filename: str, problem_filename: str, plan_filename: str):
         sas = str(Path(plan_filename).parent / "output.sas")

@@ -171,10 +171,40 @@ def _checked(task: Task, result: PlanResult, start: float, timings: Timings) -> 
     )
 
 
+_KIND_ONCE: dict[type, type] = {}
+
+
+@contextlib.contextmanager
+def _kind_computed_once(problem: up_model.Problem) -> Any:
+    """Within the block, ``problem.kind`` is computed once. unified-planning computes a
+    problem's kind anew at every ``kind`` (its docs: "a lot of computation"); its engines,
+    PDDL writer and validator ask for it about ten times per plan, a millisecond each,
+    while the problem does not change. The instance's class is swapped for a subclass
+    whose ``kind`` is the value computed on entry, and swapped back on exit."""
+    cls = type(problem)
+    once = _KIND_ONCE.get(cls)
+    if once is None:
+        once = _KIND_ONCE[cls] = type(
+            cls.__name__, (cls,), {"kind": property(lambda self: self.__dict__["_ddp_kind"])}
+        )
+    problem.__dict__["_ddp_kind"] = problem.kind
+    problem.__class__ = once
+    try:
+        yield
+    finally:
+        problem.__class__ = cls
+        del problem.__dict__["_ddp_kind"]
+
+
 def plan_problem(
     problem: up_model.Problem, planner: str = DEFAULT_PLANNER, timeout_s: float | None = None
 ) -> PlanResult:
     """Plan for a unified-planning problem (e.g. the belief base's current state)."""
+    with _kind_computed_once(problem):
+        return _plan_problem(problem, planner, timeout_s)
+
+
+def _plan_problem(problem: up_model.Problem, planner: str, timeout_s: float | None) -> PlanResult:
     start = time.perf_counter()
     engine = _engine(planner)
     try:
