@@ -381,6 +381,18 @@ class OnlineRecognizer:
                 spans[-1][1] = end_tick
                 self._dirty = True
 
+    def read_from(self, columns: Sequence[int], width: int) -> None:
+        """Rows pushed from now on have ``width`` values, signal ``i`` at ``columns[i]``
+        (e.g. a behavior engine's whole activation row: no copy of the signals per tick)."""
+        cols = np.asarray(columns, dtype=np.intp)
+        if cols.shape != (len(self.signals),) or (
+            cols.size and not 0 <= cols.min() <= cols.max() < width
+        ):
+            raise ValueError(f"read_from needs one column in [0, {width}) per signal")
+        for rec in getattr(self, "_layers", None) or [self]:
+            rec._cols2 = cols[rec._cols2]
+            rec._n_signals = width
+
     # ------------------------------------------------------------------------- per tick
     def push(self, values: Sequence[float] | np.ndarray) -> list[Occurrence]:
         """One tick's row (aligned with ``signals``); the occurrences now certain."""
@@ -389,7 +401,8 @@ class OnlineRecognizer:
         if row.shape != (self._n_signals,):
             self.tick -= 1
             raise ValueError(
-                f"push expects {self._n_signals} values (one per signal), got shape {row.shape}"
+                f"push expects {self._n_signals} values (one per signal, or as read_from "
+                f"says), got shape {row.shape}"
             )
         i = self._i
         buf = self._block_rows[i]

@@ -17,7 +17,7 @@ import numpy as np
 from ddp.command import DT_S, Command
 from ddp.runtime.activation import Dynamics, integrate, oct_pairs
 from ddp.runtime.behavior import Behavior, BehaviorDefinitionError, LowLevelBehavior
-from ddp.runtime.mixer import STOP_EPSILON, MotorController, mix
+from ddp.runtime.mixer import STOP_EPSILON, MotorController
 
 
 class Perception(Protocol):
@@ -97,8 +97,8 @@ class Engine:
             ]
         )
         self.activations = np.array([b.initial for b in self.behaviors], dtype=float)
-        self.on = np.zeros(len(self.behaviors))
-        self.off = np.zeros(len(self.behaviors))
+        self._on: list[float] = [0.0] * len(self.behaviors)
+        self._off: list[float] = [0.0] * len(self.behaviors)
         self.targets: list[tuple[float, float]] = [(0.0, 0.0)] * len(self.llbs)
         self.reference = (0.0, 0.0)  # RobotDirection (rad), RobotVelocity (m/s), eq. 5
         self.influence: np.ndarray | None = None
@@ -141,20 +141,36 @@ class Engine:
         a = dict(zip(self.behavior_names, alpha, strict=True))
         if not self._checked:
             self._check_reads(p, a)
-        # float arrays, as the forces would be in the array code (bools and ints included)
-        self.on = on = np.array([f(p, a) for f in self._on_fns], dtype=float)
-        self.off = off = np.array([f(p, a) for f in self._off_fns], dtype=float)
+        # plain values (bools and ints included: integrate's arithmetic is the array code's)
+        self._on = on = [f(p, a) for f in self._on_fns]
+        self._off = off = [f(p, a) for f in self._off_fns]
         targets = [f(p, a) for f in self._target_fns]
         if self.influence is not self._oct_of:  # a new column (set_influence replaces it)
             self._oct, self._oct_of = oct_pairs(self.influence), self.influence
-        new = integrate(
-            alpha, on.tolist(), off.tolist(), self._timescale, self.dynamics, self.dt_s, self._oct
-        )
+        new = integrate(alpha, on, off, self._timescale, self.dynamics, self.dt_s, self._oct)
         self.activations = np.array(new)
-        direction, velocity = mix([new[i] for i in self._llb_list], targets, self.epsilon)
         self.targets = targets
+        # eq. 5 over the LLBs, as mixer.mix computes it (inline: it runs every tick)
+        total = direction = velocity = 0
+        for i, t in zip(self._llb_list, targets, strict=True):
+            w = new[i]
+            total += w
+            direction += w * t[0]
+            velocity += w * t[1]
+        total = float(total) + self.epsilon
+        direction, velocity = float(direction / total), float(velocity / total)
         self.reference = (direction, velocity)
         return self.motor.command(direction, velocity)
+
+    @property
+    def on(self) -> np.ndarray:
+        """The last tick's on-forces (floats, aligned with ``behavior_names``)."""
+        return np.array(self._on, dtype=float)
+
+    @property
+    def off(self) -> np.ndarray:
+        """The last tick's off-forces."""
+        return np.array(self._off, dtype=float)
 
     def _check_reads(self, p: Any, a: dict[str, float]) -> None:
         for b in self.behaviors:

@@ -24,9 +24,11 @@ class Smooth:
     dt_s: float = 1.0 / 40.0
     value: float = 0.0
 
+    def __post_init__(self) -> None:
+        self._k = min(1.0, self.dt_s / self.tau_s) if self.tau_s > 0 else 1.0
+
     def update(self, x: float) -> float:
-        k = min(1.0, self.dt_s / self.tau_s) if self.tau_s > 0 else 1.0
-        self.value += k * (x - self.value)
+        self.value += self._k * (x - self.value)
         return self.value
 
 
@@ -36,9 +38,12 @@ class SeenWithin:
     dt_s: float = 1.0 / 40.0
     _left: int = field(default=0, repr=False)
 
+    def __post_init__(self) -> None:
+        self._hold = max(1, round(self.hold_s / self.dt_s))
+
     def update(self, x: bool) -> bool:
         if x:
-            self._left = max(1, round(self.hold_s / self.dt_s))
+            self._left = self._hold
         elif self._left > 0:
             self._left -= 1
         return self._left > 0

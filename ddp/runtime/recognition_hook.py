@@ -52,11 +52,14 @@ class RecognitionHook:
     def on_start(self, state: Any) -> None:
         names = state.behavior_names
         self._index = np.array([names.index(s) for s in self.signals])
+        self.recognizer.read_from(self._index, len(names))  # the engine's rows, as they are
         # tick 0: the initial activations
-        self._emit(self.recognizer.push(state.activations[self._index]), state)
+        self._emit(self.recognizer.push(state.activations), state)
 
     def on_tick(self, tick: int, time_s: float, state: Any) -> None:
-        self._emit(self.recognizer.push(state.activations[self._index]), state)
+        occurrences = self.recognizer.push(state.engine.activations)
+        if occurrences:
+            self._emit(occurrences, state)
 
     def on_finish(self, state: Any) -> None:
         self._emit(self.recognizer.finish(), state)

@@ -111,3 +111,26 @@ def test_online_with_coarse_ticks_and_mixed_pace(case):
     on a fast one — what the online recognizer keeps must still find every occurrence."""
     case = Case(case.data, case.params, case.chrons, 30.0)
     check_online(case, load_text(ref.render(case.chrons, case.params, case.dt_s)))
+
+
+@given(cases(max_chronicles=2), st.integers(0, 2**32 - 1))
+def test_rows_read_from_wider_columns_give_the_same_occurrences(case, seed):
+    """``read_from``: the signals taken out of a wider row (in another order, among other
+    columns) are the rows the recognizer would have been given."""
+    import numpy as np
+
+    from ddp.recognizer import OnlineRecognizer
+
+    chronicles = load_text(ref.render(case.chrons, case.params, case.dt_s))
+    want = [(i, key(o)) for i, o in run_online(chronicles, case, solver="clingo")]
+    rng = np.random.default_rng(seed)
+    width = len(case.signals) + 3
+    columns = rng.permutation(width)[: len(case.signals)]
+    rows = rng.uniform(0.0, 1.0, (case.n_ticks, width))  # other columns: noise
+    for j, s in zip(columns, case.signals, strict=True):
+        rows[:, j] = case.data[s]
+    rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s, solver="clingo")
+    rec.read_from(columns, width)
+    got = [(i, key(o)) for i in range(case.n_ticks) for o in rec.push(rows[i])]
+    got += [(None, key(o)) for o in rec.finish()]
+    assert got == want
