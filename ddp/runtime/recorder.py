@@ -61,13 +61,12 @@ class Recorder:
         self.regions = np.array(list(dict.fromkeys(["corridor", *regions])), dtype=object)
         self._region_code = {name: i for i, name in enumerate(self.regions)}
         self.flush_every = flush_every
-        n = flush_every
-        self._t = np.empty(n)
-        self._act = np.empty((n, len(self.signals)))
-        self._truth = np.empty((n, 9))  # x, y, theta, odometry x, y, theta, estimate x, y, theta
-        self._region = np.empty(n, dtype=np.int32)
-        self._contact = np.empty(n, dtype=bool)
-        self._k = 0
+        # this block's rows as plain values (a few list appends a tick; arrays at a flush)
+        self._t: list[float] = []
+        self._act: list[list[float]] = []
+        self._truth: list[tuple[float, ...]] = []  # x, y, theta, odometry, estimate
+        self._region: list[int] = []
+        self._contact: list[bool] = []
         self.rows = 0
         act_schema = pa.schema([("time", pa.float64())] + [(s, pa.float64()) for s in self.signals])
         truth_schema = pa.schema(
@@ -105,61 +104,45 @@ class Recorder:
     ) -> None:
         """One tick; ``estimate`` is the robot's pose estimate (the odometry if None);
         ``extra``: the values of the signals after the activations (e.g. team variables)."""
-        k = self._k
-        self._t[k] = time_s
-        if extra is None:
-            self._act[k] = activations
-        else:
-            n = len(activations)
-            self._act[k, :n] = activations
-            self._act[k, n:] = extra
+        act = activations.tolist() if isinstance(activations, np.ndarray) else list(activations)
+        if extra is not None:
+            act += extra
         est = odom if estimate is None else estimate
-        self._truth[k] = (
-            truth.x,
-            truth.y,
-            truth.theta,
-            odom[0],
-            odom[1],
-            odom[2],
-            est[0],
-            est[1],
-            est[2],
+        self._t.append(time_s)
+        self._act.append(act)
+        self._truth.append(
+            (truth.x, truth.y, truth.theta, odom[0], odom[1], odom[2], est[0], est[1], est[2])
         )
         code = self._region_code.get(truth.region)
         if code is None:
             code = self._region_code[truth.region] = len(self.regions)
             self.regions = np.append(self.regions, truth.region)
-        self._region[k] = code
-        self._contact[k] = truth.contact
-        self._k = k + 1
-        if self._k == self.flush_every:
+        self._region.append(code)
+        self._contact.append(truth.contact)
+        if len(self._t) == self.flush_every:
             self.flush()
 
     def flush(self) -> None:
-        k = self._k
+        k = len(self._t)
         if k == 0 or self.closed:
             return
-        t = pa.array(self._t[:k].copy())
-        cols = [t] + [pa.array(self._act[:k, j].copy()) for j in range(len(self.signals))]
+        t = pa.array(np.array(self._t, dtype=float))
+        act = np.array(self._act, dtype=float).reshape(k, len(self.signals))
+        cols = [t] + [pa.array(act[:, j]) for j in range(len(self.signals))]
         self._act_stream.write(pa.RecordBatch.from_arrays(cols, schema=self._act_schema))
-        tr = self._truth[:k]
+        tr = np.array(self._truth, dtype=float)
         tcols = [
             t,
-            pa.array(tr[:, 0].copy()),
-            pa.array(tr[:, 1].copy()),
-            pa.array(tr[:, 2].copy()),
-            pa.array(self.regions[self._region[:k]].tolist(), type=pa.string()),
-            pa.array(self._contact[:k].copy()),
-            pa.array(tr[:, 3].copy()),
-            pa.array(tr[:, 4].copy()),
-            pa.array(tr[:, 5].copy()),
-            pa.array(tr[:, 6].copy()),
-            pa.array(tr[:, 7].copy()),
-            pa.array(tr[:, 8].copy()),
+            pa.array(tr[:, 0]),
+            pa.array(tr[:, 1]),
+            pa.array(tr[:, 2]),
+            pa.array(self.regions[self._region].tolist(), type=pa.string()),
+            pa.array(np.array(self._contact, dtype=bool)),
+            *(pa.array(tr[:, j]) for j in range(3, 9)),
         ]
         self._truth_stream.write(pa.RecordBatch.from_arrays(tcols, schema=self._truth_schema))
         self.rows += k
-        self._k = 0
+        self._t, self._act, self._truth, self._region, self._contact = [], [], [], [], []
 
     def close(self, to_parquet: bool = True) -> None:
         """Flush, close the streams and (by default) convert them to Parquet.
