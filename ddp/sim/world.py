@@ -26,11 +26,12 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi, lib
 
 from ddp.command import DT_S, Command
 from ddp.errors import InputError
 from ddp.sim.arena import Arena, Start, Wall
-from ddp.sim.raycast import RayCaster
+from ddp.sim.raycast import RayCaster, Visible
 from ddp.sim.robot import Noise, RobotSpec
 
 
@@ -60,6 +61,24 @@ class Readings(NamedTuple):
     speed_m_s: float
     turn_rad_s: float
     laser_fresh: bool = True  # a new laser scan this tick
+
+
+STAND = Command(0.0, 0.0)  # a robot without a command stands still
+_NO_CIRCLES = np.empty((0, 2))
+
+
+def outline_edges(outlines: Sequence[np.ndarray]) -> Visible:
+    """The edges of closed polylines (the other robots' bodies, each 5 x 2) prepared for
+    ``RayCaster.cast``, all of them and no circles: what ``RayCaster(edges).everything()``
+    gives, without building a caster for every scan."""
+    starts = np.vstack([o[:-1] for o in outlines])
+    ends = np.vstack([o[1:] for o in outlines])
+    ax, ay = starts[:, 0], starts[:, 1]
+    ex, ey = ends[:, 0] - ax, ends[:, 1] - ay
+    m = len(ax)
+    p = np.empty((2 * m, 2))
+    p[:m, 0], p[:m, 1], p[m:, 0], p[m:, 1] = ey, -ex, -ay, ax
+    return Visible(p, (ax * ey - ay * ex)[:, None], m, _NO_CIRCLES, _NO_CIRCLES[:, :1])
 
 
 def wrap_angle(a: float) -> float:
@@ -172,8 +191,6 @@ class World:
         space = self.space
         if space.shapes or space.bodies:
             space.remove(*space.shapes, *space.bodies)
-        from pymunk._chipmunk import ffi
-
         for obj in (*(r.body for r in self.robots), space.static_body, space):
             handle = getattr(obj, "_body", None) or getattr(obj, "_space", None)
             if handle is not None:
@@ -192,8 +209,10 @@ class World:
         robot.set_command(command)
         sub = self.dt_s / self.substeps
         body = robot.body
-        for _ in range(self.substeps):
-            a = body.angle
+        a = robot._pose[2]  # the body's angle now (read after the last step)
+        for k in range(self.substeps):
+            if k:
+                a = body.angle
             body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
             body.angular_velocity = robot._w
             self.space.step(sub)
@@ -204,12 +223,12 @@ class World:
         """One tick for every robot: ``commands[i]`` for ``robots[i]`` (None: stand still)."""
         robots = self.robots
         for robot, command in zip(robots, commands, strict=True):
-            robot.set_command(command if command is not None else Command(0.0, 0.0))
+            robot.set_command(command if command is not None else STAND)
         sub = self.dt_s / self.substeps
-        for _ in range(self.substeps):
+        for k in range(self.substeps):
             for robot in robots:
                 body = robot.body
-                a = body.angle
+                a = body.angle if k else robot._pose[2]  # the angle now (read after the step)
                 body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
                 body.angular_velocity = robot._w
             self.space.step(sub)
@@ -292,7 +311,7 @@ class SimRobot:
         self._odom_turn_scale = 1.0 + self.rng.normal(0.0, n.odom_turn_frac)
         self._odom_drift = self.rng.normal(0.0, n.odom_turn_rad_per_m)
         self._odom = [self.start.x, self.start.y, self.start.heading_rad]
-        self._last = (self.body.position.x, self.body.position.y, self.body.angle)
+        self._last = self._pose
         self._bumpers = (False, False, False, False)
         self._contact = False
         self.robot_contact = False  # touching another robot this tick
@@ -314,6 +333,7 @@ class SimRobot:
             for x, y, t in zip(mx, my, ma, strict=True)
         ]
         self._ir_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.category)
+        self._ir_hit = ffi.new("cpSegmentQueryInfo *")  # written by each infrared query
         self._visible = None
         self._visible_tick = 0
         self._laser = np.full(nl, self.spec.laser_range_m)
@@ -339,6 +359,9 @@ class SimRobot:
         self.shape.elasticity = 0.0
         space = self.world.space
         space.add(self.body, self.shape)
+        # the body's pose (x, y, angle), read from pymunk once a tick after the step: the
+        # sensors, the odometry and the ground truth of the tick all use it
+        self._pose = (float(start.x), float(start.y), float(start.heading_rad))
         hits = space.shape_query(self.shape)
         if hits:
             others = [r.name for r in self.world.robots if any(h.shape is r.shape for h in hits)]
@@ -374,15 +397,27 @@ class SimRobot:
         self.world.step(command)
 
     def after_step(self) -> None:
+        body = self.body
+        x, y = body.position
+        self._pose = (x, y, body.angle)
         self._update_contacts()
         self._update_odometry()
+
+    def place(self, x: float, y: float, heading_rad: float | None = None) -> None:
+        """Put the body at (x, y) (and ``heading_rad``), as if carried there: the wheels
+        measure nothing of it."""
+        body = self.body
+        body.position = (x, y)
+        if heading_rad is not None:
+            body.angle = heading_rad
+        self.space.reindex_shapes_for_body(body)
+        self._pose = self._last = (float(x), float(y), body.angle)
 
     def _update_contacts(self) -> None:
         bumps = [False, False, False, False]
         found = [False, False]
         body = self.body
         robots = self.world.robots
-        others = [r.shape for r in robots if r is not self] if len(robots) > 1 else ()
 
         def visit(arbiter: pymunk.Arbiter) -> None:
             for cp in arbiter.contact_point_set.points:
@@ -391,7 +426,8 @@ class SimRobot:
                 front = local.x >= 0
                 left = local.y >= 0
                 bumps[(0 if front else 2) + (0 if left else 1)] = True
-            if others and any(s in others for s in arbiter.shapes):
+            shapes = arbiter.shapes
+            if any(r is not self and r.shape in shapes for r in robots):
                 found[1] = True
 
         body.each_arbiter(visit)
@@ -402,11 +438,8 @@ class SimRobot:
             self._v = min(self._v, 0.0) if bumps[0] or bumps[1] else self._v
 
     def _update_odometry(self) -> None:
-        body = self.body
-        x, y = body.position  # one pymunk call (each read builds a vector)
-        a = body.angle
         lx, ly, la = self._last
-        self._last = (x, y, a)
+        x, y, a = self._last = self._pose
         dth = a - la
         # wheel encoders: the forward motion over the tick (the body moves along its heading
         # at the start of the step; sideways slip, e.g. against a wall, goes unmeasured)
@@ -424,9 +457,7 @@ class SimRobot:
     def sense(self) -> Readings:
         """Laser (beams from right to left; a new scan at ``laser_hz``), IR side ranges
         (new at ``ir_hz``), bumpers and odometry (every tick)."""
-        body = self.body
-        x, y = body.position
-        a = body.angle
+        x, y, a = self._pose
         c, s = math.cos(a), math.sin(a)
         n = self.noise
         tick = self.world.tick
@@ -437,8 +468,9 @@ class SimRobot:
         if fresh:
             self._scan(x, y, c, s)
             if n.laser_m:
-                self._laser += n.laser_m * self._noise_block[k, :-4]
-                np.clip(self._laser, 0.0, self.spec.laser_range_m, out=self._laser)
+                laser = self._laser
+                laser += n.laser_m * self._noise_block[k, :-4]
+                np.minimum(np.maximum(laser, 0.0, out=laser), self.spec.laser_range_m, out=laser)
             self._laser_tick = tick
         if tick - self._ir_tick >= self._ir_every or self._ir_tick < 0:
             self._ir_ranges = self._infrared(x, y, c, s, k)
@@ -454,17 +486,26 @@ class SimRobot:
         )
 
     def _infrared(self, x: float, y: float, c: float, s: float, k: int) -> np.ndarray:
+        """The four side ranges: chipmunk's first-hit segment query per sensor, called
+        directly (``Space.segment_query_first`` is the same query, and builds vectors and
+        a result object for each call)."""
         n = self.noise
         ir = []
-        query = self.space.segment_query_first
+        query, space, info, null = (
+            lib.cpSpaceSegmentQueryFirst,
+            self.space._space,
+            self._ir_hit,
+            ffi.NULL,
+        )
+        filt = self._ir_filter
         reach = self.spec.ir_range_m
         noise_ir = self._noise_block[k, -4:].tolist() if n.ir_m else (0.0, 0.0, 0.0, 0.0)
         for (mx, my, dx, dy), e in zip(self._ir, noise_ir, strict=True):
             ox, oy = x + c * mx - s * my, y + s * mx + c * my
             hit = query(
-                (ox, oy), (ox + c * dx - s * dy, oy + s * dx + c * dy), 0.0, self._ir_filter
+                space, (ox, oy), (ox + c * dx - s * dy, oy + s * dx + c * dy), 0.0, filt, info
             )
-            r = reach if hit is None else hit.alpha * reach
+            r = reach if hit == null else info.alpha * reach
             ir.append(min(max(r + n.ir_m * e, 0.0), reach))
         return np.array(ir)
 
@@ -489,36 +530,34 @@ class SimRobot:
     def _see_robots(self, x: float, y: float, origins: np.ndarray, dirs: np.ndarray) -> None:
         """The other robots' bodies within the laser's reach shorten its beams."""
         reach = self.spec.laser_range_m + self.spec.length_m
-        boxes = [
-            r.outline_world()
-            for r in self.world.robots
-            if r is not self and math.hypot(r.body.position.x - x, r.body.position.y - y) < reach
-        ]
+        boxes = []
+        for r in self.world.robots:
+            if r is not self:
+                rx, ry, _ = r._pose
+                if math.hypot(rx - x, ry - y) < reach:
+                    boxes.append(r.outline_world())
         if not boxes:
             return
-        edges = np.vstack([np.hstack([b[:-1], b[1:]]) for b in boxes])
-        others = RayCaster(edges, np.zeros((0, 3)))
-        np.minimum(self._laser, others.cast(origins, dirs, self._ray_range), out=self._laser)
+        hits = self.caster.cast(origins, dirs, self._ray_range, outline_edges(boxes))
+        np.minimum(self._laser, hits, out=self._laser)
 
     def outline_world(self) -> np.ndarray:
         """The body's rectangle in the world frame, as a closed polyline (5 x 2)."""
-        p, a = self.body.position, self.body.angle
+        x, y, a = self._pose
         c, s = math.cos(a), math.sin(a)
         rot = np.array([[c, s], [-s, c]])
-        return self._corners @ rot + (p.x, p.y)
+        return self._corners @ rot + (x, y)
 
     def truth(self) -> Truth:
-        p = self.body.position
-        return Truth(
-            p.x, p.y, wrap_angle(self.body.angle), self.arena.region(p.x, p.y), self._contact
-        )
+        x, y, a = self._pose
+        return Truth(x, y, wrap_angle(a), self.arena.region(x, y), self._contact)
 
     def odometry(self) -> Pose:
         return Pose(*self._odom)
 
     def pose_world(self) -> Pose:
-        p = self.body.position
-        return Pose(p.x, p.y, wrap_angle(self.body.angle))
+        x, y, a = self._pose
+        return Pose(x, y, wrap_angle(a))
 
     @property
     def time_s(self) -> float:

@@ -137,7 +137,7 @@ def test_region_is_ground_truth_point_in_polygon():
     arena = load_arena(EXAMPLE)
     w = World(arena)
     assert w.truth().region == "corridor"
-    w.body.position = (-1.0, 6.0)
+    w.first.place(-1.0, 6.0)
     assert w.truth().region == "rooma"
 
 
@@ -145,8 +145,7 @@ def test_closed_door_blocks_the_opening():
     text = EXAMPLE.read_text().replace('room = "rooma"', 'room = "rooma"\nclosed = true')
     arena = parse_arena(text)
     w = World(arena, noise=Noise.ideal())
-    w.body.position = (0.4, 6.05)
-    w.body.angle = math.pi
+    w.first.place(0.4, 6.05, math.pi)
     run(w, Command(0.4, 0.0), 4.0)
     assert w.truth().region == "corridor" and w.truth().contact
 
