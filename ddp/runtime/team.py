@@ -13,6 +13,7 @@ board.set("kurt2", "DoorBusy", 0.0)   # PermissionError: owned by kurt1
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 
@@ -73,7 +74,8 @@ class TeamLink:
     first arrives). Seeded: a run is reproducible.
 
     >>> link = TeamLink({"r1": ("DoorClaim",), "r2": ("DoorClaim",)}, LinkSettings(0.05), 0.025)
-    >>> link.publish("r1", 0, {"DoorClaim": 1.0})  # every name it exports
+    >>> link.publish("r1", 0, {"DoorClaim": 1.0})  # every name it exports: the values sent
+    (1.0,)
     >>> link.receive("r2", 1)["r1_DoorClaim"], link.receive("r2", 2)["r1_DoorClaim"]
     (0.0, 1.0)
     """
@@ -102,8 +104,9 @@ class TeamLink:
         for robot, keys in self._keys.items():
             for key in keys:
                 self.board.export(robot, key)
+        self._lag = max(self.delay_ticks, 1)  # read at the earliest on the next tick
         self._rng = np.random.default_rng([seed, 0x7EA])
-        self._draws = np.empty(0)
+        self._draws: list[float] = []  # the loss draws of a block, as floats
         self._next = 0
         # per sender, its receivers' queues of (arrival tick, keys, values)
         self._outboxes: dict[str, list[collections.deque]] = {r: [] for r in self.exports}
@@ -114,6 +117,10 @@ class TeamLink:
                     queue: collections.deque = collections.deque()
                     self._outboxes[sender].append(queue)
                     self._inboxes[receiver].append(queue)
+        # per sender: its names, their keys and its outboxes (what publish reads)
+        self._senders = {
+            r: (self.exports[r], self._keys[r], self._outboxes[r]) for r in self.exports
+        }
         self._views = {
             receiver: {
                 key: 0.0
@@ -129,37 +136,45 @@ class TeamLink:
     def _lost(self) -> bool:
         """One draw of the loss (drawn in blocks: one message is one number)."""
         if self._next == len(self._draws):
-            self._draws = self._rng.random(4096)
+            self._draws = self._rng.random(4096).tolist()
             self._next = 0
         self._next += 1
-        return bool(self._draws[self._next - 1] < self.settings.loss)
+        return self._draws[self._next - 1] < self.settings.loss
 
     def received_names(self, robot: str) -> list[str]:
         """The names ``robot`` receives, in a fixed order (its recorded columns)."""
         return list(self._views[robot])
 
-    def publish(self, robot: str, tick: int, values: dict[str, float]) -> None:
+    def publish(self, robot: str, tick: int, values: Mapping[str, float]) -> tuple[float, ...]:
         """``robot``'s exports of ``tick`` (all its names); a name it does not export is a
-        KeyError."""
-        if values.keys() != self._declared[robot]:
-            unknown = sorted(set(values) - self._declared[robot])
-            missing = sorted(self._declared[robot] - set(values))
-            raise KeyError(
-                f"no team variable '{unknown[0]}' of {robot}"
-                if unknown
-                else f"{robot} must publish all its team variables (missing {missing[0]})"
-            )
-        keys = self._keys[robot]
-        vals = tuple(float(values[n]) for n in self.exports[robot])
+        KeyError. Returns the values sent, in the order of its exports."""
+        names, keys, outboxes = self._senders[robot]
+        try:
+            vals = tuple(map(float, map(values.__getitem__, names)))
+        except KeyError:
+            vals = None
+        if vals is None or len(values) != len(names):
+            self._refuse(robot, values)
         self.board._values.update(zip(keys, vals, strict=True))  # declared: owned by robot
-        arrive = tick + max(self.delay_ticks, 1)  # read at the earliest on the next tick
+        message = (tick + self._lag, keys, vals)
+        self.sent += len(outboxes)
         loss = self.settings.loss
-        for queue in self._outboxes[robot]:
-            self.sent += 1
+        for queue in outboxes:
             if loss and self._lost():
                 self.lost += 1
-                continue
-            queue.append((arrive, keys, vals))
+            else:
+                queue.append(message)
+        return vals
+
+    def _refuse(self, robot: str, values: Mapping[str, float]) -> None:
+        """The KeyError for values that are not exactly ``robot``'s exports."""
+        unknown = sorted(set(values) - self._declared[robot])
+        missing = sorted(self._declared[robot] - set(values))
+        raise KeyError(
+            f"no team variable '{unknown[0]}' of {robot}"
+            if unknown
+            else f"{robot} must publish all its team variables (missing {missing[0]})"
+        )
 
     def receive(self, robot: str, tick: int) -> dict[str, float]:
         """What ``robot`` knows of the others' team variables at ``tick``."""

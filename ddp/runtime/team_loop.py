@@ -61,7 +61,7 @@ class Member:
     team: TeamMember | None = None
     finished: bool = False
     result: LoopResult | None = None
-    exported: dict[str, float] = field(default_factory=dict)
+    exported: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -105,58 +105,65 @@ class TeamLoop:
     def _run(
         self, seconds: float, progress: Callable[[int, int], None] | None, first: LoopState
     ) -> TeamResult:
-        world, link, members = self.world, self.link, self.members
+        world, members = self.world, self.members
         n = round(seconds / world.dt_s)
-        robots = world.robots
         status = RunStatus.COMPLETED
         tick = 0
         try:
-            for m, robot in zip(members, robots, strict=True):
-                st = m.loop.state
-                st.truth = robot.truth()
-                self._record(m, robot, 0, 0.0)
-                for hook in m.loop.hooks:
+            sides = [
+                _Side(m, robot, self.link) for m, robot in zip(members, world.robots, strict=True)
+            ]
+            for side in sides:
+                st = side.state
+                st.truth = side.truth()
+                side.listen(0)
+                side.record(0.0)
+                for hook in side.member.loop.hooks:
                     start = getattr(hook, "on_start", None)
                     if start is not None:
                         start(st)
-            commands: list[Any] = [None] * len(members)
+            for side in sides:
+                side.on_ticks = [hook.on_tick for hook in side.member.loop.hooks]
+            commands: list[Any] = [None] * len(sides)
+            standing = sum(m.finished for m in members)
             for tick in range(1, n + 1):
-                for i, (m, robot) in enumerate(zip(members, robots, strict=True)):
+                for i, side in enumerate(sides):
+                    m, st = side.member, side.state
+                    view = side.listen(tick)  # a robot that stands records it too
                     if m.finished:
                         commands[i] = None
                         continue
-                    st = m.loop.state
-                    if link is not None and m.team is not None:
-                        m.team.receive(link.receive(m.name, tick), st)
-                    readings = robot.sense()
-                    st.readings = readings
-                    commands[i] = m.loop.engine.step(readings)
+                    if side.receive is not None:
+                        side.receive(view, st)
+                    st.readings = readings = side.sense()
+                    commands[i] = side.step(readings)
                 world.step_all(commands)
                 time_s = tick * world.dt_s
-                for m, robot in zip(members, robots, strict=True):
-                    st = m.loop.state
-                    st.truth = robot.truth()
+                for side in sides:
+                    m, st = side.member, side.state
+                    st.truth = side.truth()
                     if not m.finished:
                         st.tick, st.time_s = tick, time_s
-                        for hook in m.loop.hooks:
-                            hook.on_tick(tick, time_s, st)
-                        if m.team is not None:
-                            m.exported = dict(m.team.exports(st))
-                    if link is not None and m.team is not None:
-                        link.publish(m.name, tick, m.exported)  # a stopped robot's zeros too
-                    self._record(m, robot, tick, time_s)
+                        for on_tick in side.on_ticks:
+                            on_tick(tick, time_s, st)
+                        if side.exports is not None:
+                            m.exported = side.exports(st)
+                    if side.publish is not None:  # a stopped robot's zeros too
+                        side.sent = side.publish(m.name, tick, m.exported)
+                    side.record(time_s)
                     if not m.finished and (st.stop_reason is not None or first.interrupted):
                         if m.result is None:  # done: when, and why
                             done = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
                             m.result = LoopResult(tick, time_s, done, st.stop_reason, {})
                         if first.interrupted or self._clear(m, st, tick):
                             self._stop(m)
+                            standing += 1
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if first.interrupted:
                     status = RunStatus.INTERRUPTED
                     break
-                if all(m.finished for m in members):
+                if standing == len(sides):
                     status = RunStatus.STOPPED
                     break
         except KeyboardInterrupt:  # a second Ctrl-C during a tick
@@ -204,21 +211,6 @@ class TeamLoop:
         m.finished = True
         m.exported = dict.fromkeys(m.exported, 0.0)
 
-    def _record(self, m: Member, robot: Any, tick: int, time_s: float) -> None:
-        rec = m.loop.recorder
-        if rec is None:
-            return
-        st = m.loop.state
-        extra = None
-        if self.link is not None:
-            exported = m.exported
-            extra = [exported.get(k, 0.0) for k in self.link.exports[m.name]]
-            if m.team is not None:
-                extra += self.link.receive(m.name, tick).values()
-        rec.record(
-            time_s, m.loop.engine.activations, st.truth, robot.odometry(), st.pose_estimate, extra
-        )
-
     def _finish(self, raising: bool) -> None:
         """Every robot's hooks, recorder and event log finished, each even if another
         failed; the first error raised after all (if ``raising``)."""
@@ -231,3 +223,61 @@ class TeamLoop:
                 first = first or exc
         if first is not None and raising:
             raise first
+
+
+class _Side:
+    """One robot's parts of a tick, looked up once per run (the loop calls them at 40 Hz),
+    and what it sent and received over the link this tick (its recorded team columns)."""
+
+    __slots__ = (
+        "member",
+        "state",
+        "sense",
+        "step",
+        "truth",
+        "on_ticks",
+        "receive",
+        "exports",
+        "publish",
+        "sent",
+        "view",
+        "_listen",
+        "_record",
+        "_engine",
+        "_odometry",
+    )
+
+    def __init__(self, m: Member, robot: Any, link: TeamLink | None) -> None:
+        loop, team = m.loop, m.team
+        self.member, self.state, self._engine = m, loop.state, loop.engine
+        self.sense, self.truth, self._odometry = robot.sense, robot.truth, robot.odometry
+        self.step = loop.engine.step
+        self.on_ticks: list[Callable[[int, float, LoopState], None]] = []  # set after on_start
+        self.exports = team.exports if team is not None else None
+        self.receive: Callable[[Mapping[str, float], LoopState], None] | None = None
+        self.publish: Callable[[str, int, Mapping[str, float]], tuple[float, ...]] | None = None
+        self._listen: Callable[[str, int], Mapping[str, float]] | None = None
+        if link is not None and team is not None:
+            self.receive, self.publish, self._listen = team.receive, link.publish, link.receive
+        # recorded after the activations with a link: the exports, then what was received
+        self.sent: tuple[float, ...] | None = None
+        if link is not None:
+            self.sent = tuple(m.exported.get(k, 0.0) for k in link.exports[m.name])
+        self.view: Mapping[str, float] = {}
+        self._record = loop.recorder.record if loop.recorder is not None else None
+
+    def listen(self, tick: int) -> Mapping[str, float]:
+        """What has reached the robot of the others' team variables by ``tick``."""
+        if self._listen is not None:
+            self.view = self._listen(self.member.name, tick)
+        return self.view
+
+    def record(self, time_s: float) -> None:
+        """The tick's row of the robot's recorder (if it has one)."""
+        if self._record is None:
+            return
+        st = self.state
+        extra = None if self.sent is None else [*self.sent, *self.view.values()]
+        self._record(
+            time_s, self._engine.activations, st.truth, self._odometry(), st.pose_estimate, extra
+        )

@@ -132,13 +132,15 @@ class ClearDoor(LowLevelBehavior):
 
 def yielding(cls: type[Behavior]) -> type[Behavior]:
     """``cls`` switched off while Yield is active (its name stays, so the influence
-    matrix and the chronicles still name it)."""
+    matrix and the chronicles still name it): its on-force times ``1 - Yield``, its
+    off-force plus ``K_YIELD * Yield``."""
+    base_on, base_off = cls.on_force, cls.off_force  # looked up once, not at every call
 
     def on_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
-        return cls.on_force(self, p, a) * (1.0 - a["Yield"])
+        return base_on(self, p, a) * (1.0 - a["Yield"])
 
     def off_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
-        return cls.off_force(self, p, a) + K_YIELD * a["Yield"]
+        return base_off(self, p, a) + K_YIELD * a["Yield"]
 
     return type(
         cls.__name__,
@@ -184,7 +186,7 @@ class DoorCourtesy:
         ]
         self._none = {"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0}
         self.claim: tuple[float, float] | None = None
-        self._index: dict[str, int] | None = None
+        self._index: tuple[int, int, int] | None = None
 
     def _pose(self, state: Any) -> tuple[float, float]:
         est = state.pose_estimate
@@ -201,15 +203,18 @@ class DoorCourtesy:
                 names.index("TurnToDoor"),
                 names.index("GoThruDoor"),
             )
-        yield_, turn, go = self._index
-        act = state.engine.activations
         x, y = self._pose(state)
         self.claim = None
-        if self.doors and act[yield_] < 0.5:
+        if self.doors:
             near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2)
             dist = math.hypot(near[0] - x, near[1] - y)
-            if dist < self.doorway_m or (dist < self.claim_m and max(act[turn], act[go]) > 0.5):
-                self.claim = near
+            if dist < max(self.claim_m, self.doorway_m):  # else no claim, whatever is active
+                yield_, turn, go = self._index
+                act = state.engine.activations
+                if act[yield_] < 0.5 and (
+                    dist < self.doorway_m or (dist < self.claim_m and max(act[turn], act[go]) > 0.5)
+                ):
+                    self.claim = near
         if self.claim is None:
             return self._none
         return {"DoorClaim": 1.0, "DoorX": self.claim[0], "DoorY": self.claim[1]}
