@@ -310,7 +310,7 @@ class SimRobot:
         self._odom_scale = 1.0 + self.rng.normal(0.0, n.odom_dist_frac)
         self._odom_turn_scale = 1.0 + self.rng.normal(0.0, n.odom_turn_frac)
         self._odom_drift = self.rng.normal(0.0, n.odom_turn_rad_per_m)
-        self._odom = [self.start.x, self.start.y, self.start.heading_rad]
+        self._odom = Pose(self.start.x, self.start.y, self.start.heading_rad)
         self._last = self._pose
         self._bumpers = (False, False, False, False)
         self._contact = False
@@ -451,7 +451,9 @@ class SimRobot:
         else:
             ds_m, dth_m = ds, dth
         ox, oy, oa = self._odom
-        self._odom = [ox + ds_m * math.cos(oa), oy + ds_m * math.sin(oa), wrap_angle(oa + dth_m)]
+        self._odom = Pose(
+            ox + ds_m * math.cos(oa), oy + ds_m * math.sin(oa), wrap_angle(oa + dth_m)
+        )
 
     # -- observation -------------------------------------------------------------------
     def sense(self) -> Readings:
@@ -479,7 +481,7 @@ class SimRobot:
             self._laser,
             self._ir_ranges,
             self._bumpers,
-            Pose(*self._odom),
+            self._odom,
             self._v,
             self._w,
             fresh,
@@ -553,7 +555,7 @@ class SimRobot:
         return Truth(x, y, wrap_angle(a), self.arena.region(x, y), self._contact)
 
     def odometry(self) -> Pose:
-        return Pose(*self._odom)
+        return self._odom
 
     def pose_world(self) -> Pose:
         x, y, a = self._pose
