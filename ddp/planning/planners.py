@@ -31,6 +31,7 @@ import multiprocessing
 import os
 import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -171,29 +172,47 @@ def _checked(task: Task, result: PlanResult, start: float, timings: Timings) -> 
     )
 
 
-_KIND_ONCE: dict[type, type] = {}
+_KINDS: dict[int, Any] = {}  # id(problem) -> its kind, while a plan call runs for it
+
+
+def _remember_kinds() -> None:
+    """Make ``Problem.kind`` answer from ``_KINDS`` for the problems registered there (and
+    compute it as before for every other problem); done once per process."""
+    from unified_planning.model import Problem
+
+    compute = Problem.kind.fget
+    if getattr(compute, "remembers", False):
+        return
+
+    def kind(self: Any) -> Any:
+        known = _KINDS.get(id(self))
+        return known if known is not None else compute(self)
+
+    kind.remembers = True  # type: ignore[attr-defined]
+    kind.__doc__ = compute.__doc__
+    Problem.kind = property(kind)  # type: ignore[method-assign,assignment]
 
 
 @contextlib.contextmanager
-def _kind_computed_once(problem: up_model.Problem) -> Any:
+def _kind_computed_once(problem: up_model.Problem) -> Iterator[None]:
     """Within the block, ``problem.kind`` is computed once. unified-planning computes a
     problem's kind anew at every ``kind`` (its docs: "a lot of computation"); its engines,
     PDDL writer and validator ask for it about ten times per plan, a millisecond each,
-    while the problem does not change. The instance's class is swapped for a subclass
-    whose ``kind`` is the value computed on entry, and swapped back on exit."""
-    cls = type(problem)
-    once = _KIND_ONCE.get(cls)
-    if once is None:
-        once = _KIND_ONCE[cls] = type(
-            cls.__name__, (cls,), {"kind": property(lambda self: self.__dict__["_ddp_kind"])}
-        )
-    problem.__dict__["_ddp_kind"] = problem.kind
-    problem.__class__ = once
+    while the problem does not change. The kind is registered by the problem's id for the
+    block (the problem stays alive meanwhile, so the id is its own); a nested block, or a
+    second thread planning for the same problem, uses the registration there is (and
+    computes the kind as before once that has ended): only the block that registered it
+    removes it. The problem itself is not touched (it pickles and copies as before)."""
+    _remember_kinds()
+    key = id(problem)
+    if key in _KINDS:
+        yield
+        return
+    _KINDS[key] = problem.kind
     try:
         yield
     finally:
-        problem.__class__ = cls
-        del problem.__dict__["_ddp_kind"]
+        _KINDS.pop(key, None)
 
 
 def plan_problem(

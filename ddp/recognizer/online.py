@@ -389,8 +389,10 @@ class OnlineRecognizer:
             cols.size and not 0 <= cols.min() <= cols.max() < width
         ):
             raise ValueError(f"read_from needs one column in [0, {width}) per signal")
+        self._n_signals = width
         for rec in getattr(self, "_layers", None) or [self]:
-            rec._cols2 = cols[rec._cols2]
+            own = np.concatenate((rec._cols, rec._cols))  # per slot, its signal's index
+            rec._cols2 = cols[own]
             rec._n_signals = width
 
     # ------------------------------------------------------------------------- per tick

@@ -141,9 +141,10 @@ class Engine:
         a = dict(zip(self.behavior_names, alpha, strict=True))
         if not self._checked:
             self._check_reads(p, a)
-        # plain values (bools and ints included: integrate's arithmetic is the array code's)
-        self._on = on = [f(p, a) for f in self._on_fns]
-        self._off = off = [f(p, a) for f in self._off_fns]
+        # Python floats, whatever a force returns (a bool, an int, a numpy float32): the
+        # activations integrate in double precision, as the array code would
+        self._on = on = [float(f(p, a)) for f in self._on_fns]
+        self._off = off = [float(f(p, a)) for f in self._off_fns]
         targets = [f(p, a) for f in self._target_fns]
         if self.influence is not self._oct_of:  # a new column (set_influence replaces it)
             self._oct, self._oct_of = oct_pairs(self.influence), self.influence
@@ -164,7 +165,7 @@ class Engine:
 
     @property
     def on(self) -> np.ndarray:
-        """The last tick's on-forces (floats, aligned with ``behavior_names``)."""
+        """The last tick's on-forces (floats, aligned with ``behavior_names``; a copy)."""
         return np.array(self._on, dtype=float)
 
     @property

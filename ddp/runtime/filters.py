@@ -1,6 +1,7 @@
 """Sensor filters ("virtual sensors", paper Sec. 2): markovian and non-markovian, scalar, cheap.
 
-Each filter keeps its own state and is updated once a tick with ``update(x)``:
+Each filter keeps its own state and is updated once a tick with ``update(x)``; its
+parameters are set when it is made (constants derived from them are computed then):
 
 - :class:`Smooth` — exponential smoothing with time constant ``tau_s`` (markovian);
 - :class:`SeenWithin` — true if the condition held at some tick of the last ``hold_s``;

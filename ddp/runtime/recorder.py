@@ -1,4 +1,4 @@
-"""Recording a run as it goes: preallocated numpy buffers flushed to Arrow IPC streams.
+"""Recording a run as it goes: rows kept as plain values, flushed to Arrow IPC streams.
 
 Every ``flush_every`` ticks (and on close) a record batch is appended to
 ``activations.arrows`` and ``truth.arrows``; a crash therefore loses at most the ticks
@@ -107,6 +107,11 @@ class Recorder:
         act = activations.tolist() if isinstance(activations, np.ndarray) else list(activations)
         if extra is not None:
             act += extra
+        if len(act) != len(self.signals):  # refused now: the block's good rows stay savable
+            raise ValueError(
+                f"a row of {len(act)} values for {len(self.signals)} signals "
+                f"({', '.join(self.signals)})"
+            )
         est = odom if estimate is None else estimate
         self._t.append(time_s)
         self._act.append(act)

@@ -149,12 +149,9 @@ class TeamLink:
         """``robot``'s exports of ``tick`` (all its names); a name it does not export is a
         KeyError. Returns the values sent, in the order of its exports."""
         names, keys, outboxes = self._senders[robot]
-        try:
-            vals = tuple(map(float, map(values.__getitem__, names)))
-        except KeyError:
-            vals = None
-        if vals is None or len(values) != len(names):
+        if values.keys() != self._declared[robot]:
             self._refuse(robot, values)
+        vals = tuple(map(float, map(values.__getitem__, names)))
         self.board._values.update(zip(keys, vals, strict=True))  # declared: owned by robot
         message = (tick + self._lag, keys, vals)
         self.sent += len(outboxes)

@@ -7,8 +7,9 @@ files in ``tests/data/golden/`` were recorded from the release before the code w
 restructured (``python tests/golden/golden.py record``); the test compares a fresh run
 with them, so a move of code that changes any decision, event or trajectory shows. The
 mail-delivery files were recorded again when Monte Carlo localization came to update
-only after 0.2 m or 0.2 rad of motion (the same events and decisions; the robot's pose
-estimate differs by millimetres, and the runs end within a tick of the earlier ones).
+only after 0.2 m or 0.2 rad of motion (the same events and decisions in the same
+order; the pose estimate differs by millimetres, events move by up to 0.15 s, and the
+runs end within a tick of the earlier ones).
 """
 
 from __future__ import annotations

@@ -59,9 +59,12 @@ def test_what_it_cannot_read_raises_unified_plannings_error(setting):
 
 
 def test_a_plan_computes_the_problems_kind_once_and_leaves_the_problem_as_it_was(monkeypatch):
+    import copy
+    import pickle
+
     from unified_planning.model import Problem
 
-    from ddp.planning.planners import plan_problem
+    from ddp.planning.planners import _kind_computed_once, plan_problem
     from ddp.planning.result import PlanStatus
 
     problem = read_problem(DATA / "domain.pddl", DATA / "problem.pddl")
@@ -72,5 +75,15 @@ def test_a_plan_computes_the_problems_kind_once_and_leaves_the_problem_as_it_was
     result = plan_problem(problem)
     assert result.status == PlanStatus.SOLVED and len(result.actions) == 11
     assert len(calls) == 1
-    assert type(problem) is Problem and "_ddp_kind" not in vars(problem)
+    assert type(problem) is Problem
     assert problem.kind == kind_before and len(calls) == 2  # computed again, as before
+    # nested blocks (a plan call inside another's) share the outer registration, and the
+    # problem pickles and copies inside a block as anywhere else
+    with _kind_computed_once(problem):
+        assert plan_problem(problem).status == PlanStatus.SOLVED
+        assert problem.kind == kind_before
+        restored = pickle.loads(pickle.dumps(problem))
+        assert type(restored) is Problem and str(restored) == str(problem)
+        copied = copy.deepcopy(problem)
+    assert len(calls) == 3
+    assert type(copied) is Problem and copied.kind == kind_before and len(calls) == 4

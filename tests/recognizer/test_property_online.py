@@ -131,6 +131,7 @@ def test_rows_read_from_wider_columns_give_the_same_occurrences(case, seed):
         rows[:, j] = case.data[s]
     rec = OnlineRecognizer(chronicles, signals=case.signals, dt_s=case.dt_s, solver="clingo")
     rec.read_from(columns, width)
+    rec.read_from(columns, width)  # the same again: not composed with the first
     got = [(i, key(o)) for i in range(case.n_ticks) for o in rec.push(rows[i])]
     got += [(None, key(o)) for o in rec.finish()]
     assert got == want

@@ -117,3 +117,45 @@ def test_behavior_parameters_can_be_overridden():
     assert next(b for b in bs if b.name == "Wander").k1 == 7.0
     with pytest.raises(BehaviorDefinitionError, match="unknown parameter"):
         office_behaviors(Wander={"nope": 1})
+
+
+class Typed(LowLevelBehavior):
+    """Forces of the types behaviors return in practice: bool, int, numpy float32."""
+
+    reads = ("Mood",)
+
+    def on_force(self, p, a):
+        return np.float32(p["go"]) if p["go"] else p["go"] > 0
+
+    def off_force(self, p, a):
+        return int(p["mood"] > 1.0)
+
+    def target(self, p, a):
+        return (-0.5 * a["Mood"], 0.3)
+
+
+def test_a_step_is_the_array_code_of_eqs_1_to_5():
+    """The engine's plain-float tick against activation.py's array formulas (the forces
+    converted to float64 arrays) and mixer.mix, over random percepts and an influence."""
+    from ddp.runtime.activation import Dynamics, activation_rate, euler_step
+    from ddp.runtime.mixer import mix
+
+    rng = np.random.default_rng(4)
+    behaviors = [Go(), Turn(), Mood(), Typed()]
+    engine = Engine(behaviors)
+    influence = np.array([0.0, 2.0, -1.5, 0.5])
+    engine.set_influence(influence)
+    alpha = engine.activations.copy()
+    for _ in range(300):
+        p = {"go": float(rng.choice([0.0, rng.uniform(0, 5)])), "mood": rng.uniform(0, 3)}
+        a = dict(zip(engine.behavior_names, alpha.tolist(), strict=True))
+        on = np.array([b.on_force(p, a) for b in behaviors], dtype=np.float64)
+        off = np.array([b.off_force(p, a) for b in behaviors], dtype=np.float64)
+        rate = activation_rate(alpha, on, off, engine.timescale, Dynamics(), influence)
+        alpha = euler_step(alpha, rate, engine.dt_s)
+        llb = [0, 1, 3]
+        want = mix(alpha[llb].tolist(), [behaviors[i].target(p, a) for i in llb])
+        engine.step(p)
+        assert engine.activations.tolist() == alpha.tolist()
+        assert engine.reference == want
+        assert engine.on.tolist() == on.tolist() and engine.off.tolist() == off.tolist()

@@ -104,3 +104,26 @@ def test_recorder_flushes_partial_batches_on_close(tmp_path):
     assert act.columns == ["time", "A", "B"] and act.height == 10
     assert truth["region"].to_list() == ["corridor"] * 6 + ["rooma"] * 4
     assert truth["contact"].to_list()[3] and truth["odom_y"].to_list() == [1.0] * 10
+
+
+def test_a_row_of_the_wrong_width_is_refused_and_the_good_rows_are_kept(tmp_path):
+    rec = Recorder(tmp_path, ["A", "B"], [], flush_every=100)
+    truth, odom = Truth(0.0, 0.0, 0.0, "corridor", False), Pose(0.0, 0.0, 0.0)
+    for k in range(5):
+        rec.record(k / 40, np.array([k, k], float), truth, odom)
+    with pytest.raises(ValueError, match="3 values for 2 signals"):
+        rec.record(5 / 40, np.array([1.0, 2.0]), truth, odom, extra=[3.0])
+    rec.close()
+    act = pl.read_parquet(tmp_path / "activations.parquet")
+    assert act["A"].to_list() == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_extra_columns_follow_the_activations(tmp_path):
+    rec = Recorder(tmp_path, ["A", "B", "r2_DoorClaim"], [], flush_every=2)
+    truth, odom = Truth(0.0, 0.0, 0.0, "corridor", False), Pose(0.0, 0.0, 0.0)
+    for k in range(3):
+        rec.record(k / 40, np.array([k, 2 * k], float), truth, odom, extra=[10.0 + k])
+    rec.close()
+    act = pl.read_parquet(tmp_path / "activations.parquet")
+    assert act["r2_DoorClaim"].to_list() == [10.0, 11.0, 12.0]
+    assert act["B"].to_list() == [0.0, 2.0, 4.0]

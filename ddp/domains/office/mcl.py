@@ -168,18 +168,18 @@ class MonteCarloLocalizer:
         self._odom: tuple[float, float, float] | None = None  # at the last update
         self.update_min_m = update_min_m
         self.update_min_rad = update_min_rad
-        self.estimate = self._filtered = (x, y, a)  # the estimate at the last scan
+        self.estimate = self._filtered = (x, y, a)  # the estimate at the last update
         self.updates = 0
         # lost: even the best particle explains the scan poorly (mean log-likelihood per
         # beam below ``lost_below``, where a matching scan scores about -0.1 and one off by
-        # a metre about -1.5) for ``lost_after`` scans; then a share of the particles is
+        # a metre about -1.5) for ``lost_after`` updates; then a share of the particles is
         # drawn anew around the estimate (e.g. after a slip against a wall that the wheels
         # did not measure), so that the filter can find the pose again
         self.lost_below = lost_below
         self.lost_after = lost_after
         self.recovery_fraction = recovery_fraction
         self.recovery_sigma = recovery_sigma
-        self.fit = 0.0  # the best particle's mean log-likelihood per beam, last scan
+        self.fit = 0.0  # the best particle's mean log-likelihood per beam, last update
         self._poor = 0
         self.recoveries = 0
         # scratch for the end points of a scan, beams down and particles across (so that

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 from ddp.domains.office.behaviors import INVENTORY, AvoidColl, CloseToDoor, InCorridor
@@ -184,7 +185,7 @@ class DoorCourtesy:
             for k, r in enumerate(robots)
             if r != name
         ]
-        self._none = {"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0}
+        self._none = MappingProxyType({"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0})  # shared
         self.claim: tuple[float, float] | None = None
         self._index: tuple[int, int, int] | None = None
 
@@ -195,7 +196,7 @@ class DoorCourtesy:
         odom = state.odometry_pose
         return odom.x, odom.y
 
-    def exports(self, state: Any) -> dict[str, float]:
+    def exports(self, state: Any) -> Mapping[str, float]:
         if self._index is None:
             names = state.engine.behavior_names
             self._index = (

@@ -113,16 +113,8 @@ def test_the_filter_updates_only_after_enough_motion(step):
 
 
 def test_between_updates_the_estimate_follows_the_odometry():
-    m = localizer()
+    m = localizer()  # started at (1.0, 1.0, 0.3), the odometry's frame
     m.update((1.0, 1.0, 0.3), None)
-    before = m.estimate
     est = m.update((1.05, 1.0, 0.3), scan_from(m, 1.05, 1.0, 0.3))  # 5 cm: no update
     assert m.updates == 0
-    # the increment 0.05 m along x, in the frame of the last odometry pose (heading 0.3)
-    fwd, side = 0.05 * np.cos(0.3), -0.05 * np.sin(0.3)
-    ea = before[2]
-    want = (
-        before[0] + np.cos(ea) * fwd - np.sin(ea) * side,
-        before[1] + np.sin(ea) * fwd + np.cos(ea) * side,
-    )
-    assert est[:2] == pytest.approx(want, abs=1e-12)
+    assert est == pytest.approx((1.05, 1.0, 0.3), abs=1e-12)
