@@ -7,9 +7,11 @@ Every robot runs the whole stack of examples/two_robots (physics, sensing, DD en
 the team inventory, recorder, online recognition, Monte Carlo localization, belief base,
 executor; and the team variables between them) on the floor of examples/two_robots,
 with two starts added for four robots. One robot is the plain single-robot loop on the
-same floor. Speed: simulated seconds per wall second of the loop alone (assembly and
-planning before the first tick excluded) over the first ``--speed-seconds``, while every
-robot is still on its errand, best of ``--repeat``. Outcome: the whole run (up to 600 s,
+same floor. Speed: simulated seconds per wall second of the run (assembly excluded)
+over the first ``--speed-seconds``, while every robot is still on its errand, best of
+``--repeat``; and the same without the one-off costs inside it (each robot's first plan
+in its hooks' start, and its recorder's closing Parquet writes), which do not grow with
+the simulated time. Outcome: the whole run (up to 600 s,
 until every robot is done), the errands done and the robot-robot contacts by ground
 truth. Target: the two-robot loop at least 100x real time. It prints figures; it asserts
 nothing.
@@ -21,7 +23,9 @@ import argparse
 import json
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from ddp.scenario import prepare
 from ddp.scenario.results import succeeded
@@ -67,12 +71,36 @@ def scenario_text(n: int) -> str:
     return head + robots + rest
 
 
+def _time_one_offs(loops: list) -> dict[str, float]:
+    """Wall clocks around every robot's hooks' ``on_start`` and recorder ``close``."""
+    once = {"s": 0.0}
+
+    def timed(fn: Callable[..., Any]) -> Callable[..., Any]:
+        def call(*args: Any, **kwargs: Any) -> Any:
+            t0 = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                once["s"] += time.perf_counter() - t0
+
+        return call
+
+    for loop in loops:
+        for hook in loop.hooks:
+            if getattr(hook, "on_start", None) is not None:
+                hook.on_start = timed(hook.on_start)
+        if loop.recorder is not None:
+            loop.recorder.close = timed(loop.recorder.close)
+    return once
+
+
 def measure(n: int, seed: int, seconds: float, folder: Path) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text() + EXTRA_STARTS)
     text = scenario_text(n).replace("../../", str(EXAMPLE.parents[1]) + "/")
     (folder / "scenario.toml").write_text(text)
     parts = prepare(folder, seed=seed, out=folder / f"run-{seed}", overwrite=True)
+    once = _time_one_offs([r.loop for r in parts.robots] if n > 1 else [parts.loop])
     try:
         t0 = time.perf_counter()
         result, meta = parts.run(seconds)
@@ -83,6 +111,7 @@ def measure(n: int, seed: int, seconds: float, folder: Path) -> dict:
     per_robot = summary.get("robots", {"r1": summary})
     return {
         "wall": wall,
+        "loop_wall": wall - once["s"],
         "sim": result.time_s,
         "ticks": result.ticks,
         "done": sum(1 for s in per_robot.values() if s.get("goal_status") == "reached"),
@@ -103,11 +132,12 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="runs per seed; the fastest counts")
     args = ap.parse_args()
     print(
-        f"{'robots':>6} {'x real time':>12} {'us/robot-tick':>14} {'errands done':>13} {'contacts':>9}"
+        f"{'robots':>6} {'x real time':>12} {'us/robot-tick':>14} {'without one-offs':>17} "
+        f"{'errands done':>13} {'contacts':>9}"
     )
     with tempfile.TemporaryDirectory(prefix="ddp-team-") as tmp:
         for n in args.robots:
-            speeds, per_tick, done, total, contacts = [], [], 0, 0, 0
+            speeds, per_tick, loop_speeds, done, total, contacts = [], [], [], 0, 0, 0
             for seed in args.seeds:
                 best = None
                 for rep in range(args.repeat):
@@ -116,6 +146,7 @@ def main() -> None:
                         best = r
                 assert best is not None
                 speeds.append(best["sim"] / best["wall"])
+                loop_speeds.append(best["sim"] / best["loop_wall"])
                 per_tick.append(best["wall"] / best["ticks"] / n * 1e6)
                 if not args.no_errands:
                     whole = measure(n, seed, 600.0, Path(tmp) / f"{n}-{seed}-whole")
@@ -124,7 +155,8 @@ def main() -> None:
                     contacts += whole["contacts"]
             speed = min(speeds)
             print(
-                f"{n:>6} {speed:>11.0f}x {max(per_tick):>14.0f} {done:>6}/{total:<6} {contacts:>9}"
+                f"{n:>6} {speed:>11.0f}x {max(per_tick):>14.0f} {min(loop_speeds):>16.0f}x "
+                f"{done:>6}/{total:<6} {contacts:>9}"
                 f"   (slowest of seeds {', '.join(map(str, args.seeds))})"
             )
 
