@@ -53,12 +53,17 @@ class TeamSystem:
     :class:`ddp.runtime.team_loop.TeamMember` (what it exports each tick, how the
     received values reach its behaviors); ``robots`` are all the team's names in the
     scenario's order (e.g. who goes first where two claim the same thing at once).
+    ``check(robots)``, optional: the robots' scenarios together, as ``(name, scenario)``
+    pairs in the scenario's order, before anything is built; it raises a located
+    ``InputError`` for what no single robot's sections show (the same letter given to
+    two robots).
     """
 
     exports: tuple[str, ...]
     behaviors: Callable[..., list[Behavior]]
     perception: Callable[..., Any]
     member: Callable[[Setting, Any, str, Sequence[str]], Any]
+    check: Callable[[Sequence[tuple[str, Any]]], None] | None = None
 
 
 def _no_options(table: Table) -> None:

@@ -209,6 +209,8 @@ def build_team(
                 f"(known: {', '.join(known) or 'none'})",
             )
     robot_scenarios = [robot_scenario(scenario, r) for r in entries]
+    if domain.team is not None and domain.team.check is not None:
+        domain.team.check(list(zip(names, robot_scenarios, strict=True)))
     if DELIBERATION not in skip:
         for sc, r in zip(robot_scenarios, entries, strict=True):
             try:

@@ -257,6 +257,26 @@ def test_a_robot_errand_error_points_at_its_entry(tmp_path, capsys):
     assert "scenario.toml:15:1: no room 'attic'" in err, err
 
 
+def test_a_letter_given_to_two_robots_is_an_error_at_the_second(tmp_path, capsys):
+    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
+    text = TEAM.replace(
+        'start = "north"', 'start = "north"\nerrand = { deliver = ["b=roomc", "a=roomd"] }'
+    )
+    text = text.replace(
+        'start = "default"', 'start = "default"\nerrand = { deliver = ["a=roomb"] }'
+    )
+    text += (
+        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
+            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
+        )
+    )
+    (tmp_path / "scenario.toml").write_text(text)
+    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "scenario.toml:15:1: letter 'a' is in the errands of r1 and r2" in err, err
+    assert "Traceback" not in err
+
+
 def test_a_robot_without_an_errand_is_told_at_its_entry(tmp_path, capsys):
     (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
     text = TEAM.replace('start = "north"', 'start = "north"\nerrand = { deliver = ["x=roomb"] }')

@@ -29,6 +29,7 @@ from types import MappingProxyType
 from typing import Any
 
 from ddp.domains.office.behaviors import INVENTORY, AvoidColl, CloseToDoor, InCorridor
+from ddp.domains.office.errand import deliveries
 from ddp.domains.office.percepts import OfficePerception, OfficePercepts
 from ddp.executive.domain import TeamSystem
 from ddp.executive.localization import Setting
@@ -258,9 +259,28 @@ def member(setting: Setting, perception: Any, name: str, robots: Sequence[str]) 
     return DoorCourtesy(setting, perception, name, robots)
 
 
+def check_errands(robots: Sequence[tuple[str, Any]]) -> None:
+    """Each letter goes to one robot: a letter in two robots' errands is an error at
+    the second (each would carry it, and both would claim its delivery)."""
+    owner: dict[str, str] = {}
+    for name, scenario in robots:
+        if scenario.section("errand") is None:
+            continue
+        table = scenario.table("errand")
+        for d in deliveries(table):
+            if d.letter in owner:
+                raise table.error(
+                    "deliver",
+                    f"letter '{d.letter}' is in the errands of {owner[d.letter]} and {name}: "
+                    "each letter goes to one robot",
+                )
+            owner[d.letter] = name
+
+
 TEAM = TeamSystem(
     exports=EXPORTS,
     behaviors=team_behaviors,
     perception=TeamPerception,
     member=member,
+    check=check_errands,
 )
