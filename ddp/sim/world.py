@@ -209,12 +209,15 @@ class World:
         robot.set_command(command)
         sub = self.dt_s / self.substeps
         body = robot.body
+        handle = body._body
         a = robot._pose[2]  # the body's angle now (read after the last step)
         for k in range(self.substeps):
             if k:
                 a = body.angle
-            body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
-            body.angular_velocity = robot._w
+            # body.velocity = ..., body.angular_velocity = ... (pymunk's setters, which
+            # also pass through a Python __setattr__ of the body)
+            lib.cpBodySetVelocity(handle, (robot._v * math.cos(a), robot._v * math.sin(a)))
+            lib.cpBodySetAngularVelocity(handle, robot._w)
             self.space.step(sub)
         self.tick += 1
         robot.after_step()
@@ -229,8 +232,9 @@ class World:
             for robot in robots:
                 body = robot.body
                 a = body.angle if k else robot._pose[2]  # the angle now (read after the step)
-                body.velocity = (robot._v * math.cos(a), robot._v * math.sin(a))
-                body.angular_velocity = robot._w
+                handle = body._body  # as in step: pymunk's setters, without their overhead
+                lib.cpBodySetVelocity(handle, (robot._v * math.cos(a), robot._v * math.sin(a)))
+                lib.cpBodySetAngularVelocity(handle, robot._w)
             self.space.step(sub)
         self.tick += 1
         touching = False
