@@ -240,53 +240,38 @@ def test_bad_robots_are_located_errors(tmp_path, capsys, edit, line, message):
     assert f"scenario.toml:{line}:" in err and message in err, err
 
 
-def test_a_robot_errand_error_points_at_its_entry(tmp_path, capsys):
+def check_errands(tmp_path, r1: list[str] | None, r2: list[str] | None) -> None:
+    """``ddp check`` of TEAM with these errands (None: none) and the office's planning;
+    exit 2 asserted (the error is on stderr)."""
     (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
-    text = TEAM.replace('start = "north"', 'start = "north"\nerrand = { deliver = ["x=attic"] }')
-    text = text.replace(
-        'start = "default"', 'start = "default"\nerrand = { deliver = ["y=roomb"] }'
-    )
+    text = TEAM
+    for start, errand in (("default", r1), ("north", r2)):
+        if errand is not None:
+            line = f"errand = {{ deliver = {json.dumps(errand)} }}"
+            text = text.replace(f'start = "{start}"', f'start = "{start}"\n{line}')
+    office = EXAMPLE.parents[1] / "domains" / "pddl" / "office"
     text += (
-        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
-            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
-        )
+        f'\n[deliberation]\ndomain = "{office}/domain.pddl"\ninfluence = "{office}/influence.txt"\n'
     )
     (tmp_path / "scenario.toml").write_text(text)
     assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+
+
+def test_a_robot_errand_error_points_at_its_entry(tmp_path, capsys):
+    check_errands(tmp_path, ["y=roomb"], ["x=attic"])
     err = capsys.readouterr().err
     assert "scenario.toml:15:1: no room 'attic'" in err, err
 
 
 def test_a_letter_given_to_two_robots_is_an_error_at_the_second(tmp_path, capsys):
-    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
-    text = TEAM.replace(
-        'start = "north"', 'start = "north"\nerrand = { deliver = ["b=roomc", "a=roomd"] }'
-    )
-    text = text.replace(
-        'start = "default"', 'start = "default"\nerrand = { deliver = ["a=roomb"] }'
-    )
-    text += (
-        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
-            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
-        )
-    )
-    (tmp_path / "scenario.toml").write_text(text)
-    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    check_errands(tmp_path, ["a=roomb"], ["b=roomc", "a=roomd"])
     err = capsys.readouterr().err
     assert "scenario.toml:15:1: letter 'a' is in the errands of r1 and r2" in err, err
     assert "Traceback" not in err
 
 
 def test_a_robot_without_an_errand_is_told_at_its_entry(tmp_path, capsys):
-    (tmp_path / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
-    text = TEAM.replace('start = "north"', 'start = "north"\nerrand = { deliver = ["x=roomb"] }')
-    text += (
-        '\n[deliberation]\ndomain = "{d}/domain.pddl"\ninfluence = "{d}/influence.txt"\n'.format(
-            d=str(EXAMPLE.parents[1] / "domains" / "pddl" / "office")
-        )
-    )
-    (tmp_path / "scenario.toml").write_text(text)
-    assert main(["check", str(tmp_path / "scenario.toml")]) == 2
+    check_errands(tmp_path, None, ["x=roomb"])
     err = capsys.readouterr().err
     assert "scenario.toml:7:1: robot 'r1': " in err and "deliver" in err, err
 
