@@ -39,18 +39,6 @@ import numpy as np
 from ddp.sim.raycast import wall_edges
 
 
-def _increment(
-    before: tuple[float, float, float], after: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """Forward, leftward (m) and turn (rad) from pose ``before`` to ``after``, in the frame
-    of ``before``."""
-    px, py, pa = before
-    ox, oy, oa = after
-    c, s = math.cos(pa), math.sin(pa)
-    dx, dy = ox - px, oy - py
-    return c * dx + s * dy, -s * dx + c * dy, math.atan2(math.sin(oa - pa), math.cos(oa - pa))
-
-
 class LikelihoodField:
     """Distance (m) from each grid cell to the nearest mapped surface, capped at ``cap_m``."""
 
@@ -165,10 +153,12 @@ class MonteCarloLocalizer:
         # then costs a lookup per end point, no exp or log)
         off_grid = float(self._log_likelihood(np.array(field.cap_m)))
         self._loglike = LikelihoodField.padded(self._log_likelihood(field.grid), off_grid)
-        self._odom: tuple[float, float, float] | None = None  # at the last update
+        # the odometry pose at the last update, with the cos and sin of its heading
+        self._odom: tuple[float, float, float, float, float] | None = None
         self.update_min_m = update_min_m
         self.update_min_rad = update_min_rad
-        self.estimate = self._filtered = (x, y, a)  # the estimate at the last update
+        self.estimate = (x, y, a)  # the estimate at the last update
+        self._carried = (x, y, a, math.cos(a), math.sin(a))  # and its heading's cos, sin
         self.updates = 0
         # lost: even the best particle explains the scan poorly (mean log-likelihood per
         # beam below ``lost_below``, where a matching scan scores about -0.1 and one off by
@@ -205,24 +195,30 @@ class MonteCarloLocalizer:
         """
         ox, oy, oa = float(odom[0]), float(odom[1]), float(odom[2])
         if self._odom is None:
-            self._odom = (ox, oy, oa)
+            self._odom = (ox, oy, oa, math.cos(oa), math.sin(oa))
             return self.estimate
-        fwd, side, turn = _increment(self._odom, (ox, oy, oa))
-        dist = math.hypot(fwd, side)
-        if laser_m is None or (dist <= self.update_min_m and abs(turn) <= self.update_min_rad):
-            ex, ey, ea = self._filtered  # carry the last estimate on by the odometry
-            c, s = math.cos(ea), math.sin(ea)
+        # the increment since the last update, in the frame of its odometry pose: forward,
+        # leftward (m) and turn (rad)
+        px, py, pa, pc, ps = self._odom
+        dx, dy = ox - px, oy - py
+        fwd, side = pc * dx + ps * dy, -ps * dx + pc * dy
+        turn = math.atan2(math.sin(oa - pa), math.cos(oa - pa))
+        if laser_m is None or (
+            math.hypot(fwd, side) <= self.update_min_m and abs(turn) <= self.update_min_rad
+        ):
+            ex, ey, ea, c, s = self._carried  # the last estimate, on by the odometry
             return (ex + c * fwd - s * side, ey + s * fwd + c * side, ea + turn)
-        self._odom = (ox, oy, oa)
-        self._move(fwd, side, turn, dist)
+        self._odom = (ox, oy, oa, math.cos(oa), math.sin(oa))
+        self._move(fwd, side, turn, math.hypot(fwd, side))
         self._sense(np.asarray(laser_m, dtype=float)[self.beams])
         w = self.w
         sin_a, cos_a = self._sin_cos()
-        self._filtered = self.estimate = (
+        self.estimate = ex, ey, ea = (
             float(w @ self.x),
             float(w @ self.y),
             math.atan2(float(w @ sin_a), float(w @ cos_a)),
         )
+        self._carried = (ex, ey, ea, math.cos(ea), math.sin(ea))
         return self.estimate
 
     def _sin_cos(self) -> tuple[np.ndarray, np.ndarray]:
