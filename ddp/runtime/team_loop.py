@@ -116,7 +116,7 @@ class TeamLoop:
             for side in sides:
                 st = side.state
                 st.truth = side.truth()
-                side.listen(0)
+                side.read_link(0)
                 side.record(0.0)
                 for hook in side.member.loop.hooks:
                     start = getattr(hook, "on_start", None)
@@ -125,16 +125,15 @@ class TeamLoop:
             for side in sides:
                 side.on_ticks = [hook.on_tick for hook in side.member.loop.hooks]
             commands: list[Any] = [None] * len(sides)
-            standing = sum(m.finished for m in members)
             for tick in range(1, n + 1):
                 for i, side in enumerate(sides):
                     m, st = side.member, side.state
-                    view = side.listen(tick)  # a robot that stands records it too
+                    view = side.read_link(tick)  # a robot that stands records it too
                     if m.finished:
                         commands[i] = None
                         continue
-                    if side.receive is not None:
-                        side.receive(view, st)
+                    if side.on_received is not None:
+                        side.on_received(view, st)
                     st.readings = readings = side.sense()
                     commands[i] = side.step(readings)
                 world.step_all(commands)
@@ -157,13 +156,12 @@ class TeamLoop:
                             m.result = LoopResult(tick, time_s, done, st.stop_reason, {})
                         if first.interrupted or self._clear(m, st, tick):
                             self._stop(m)
-                            standing += 1
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
                 if first.interrupted:
                     status = RunStatus.INTERRUPTED
                     break
-                if standing == len(sides):
+                if all(m.finished for m in members):
                     status = RunStatus.STOPPED
                     break
         except KeyboardInterrupt:  # a second Ctrl-C during a tick
@@ -236,12 +234,12 @@ class _Side:
         "step",
         "truth",
         "on_ticks",
-        "receive",
+        "on_received",
         "exports",
         "publish",
         "sent",
         "view",
-        "_listen",
+        "_link_receive",
         "_record",
         "_engine",
         "_odometry",
@@ -254,11 +252,14 @@ class _Side:
         self.step = loop.engine.step
         self.on_ticks: list[Callable[[int, float, LoopState], None]] = []  # set after on_start
         self.exports = team.exports if team is not None else None
-        self.receive: Callable[[Mapping[str, float], LoopState], None] | None = None
+        # the member's handler of what arrived (TeamMember.receive), the link's sending
+        # and receiving ends
+        self.on_received: Callable[[Mapping[str, float], LoopState], None] | None = None
         self.publish: Callable[[str, int, Mapping[str, float]], tuple[float, ...]] | None = None
-        self._listen: Callable[[str, int], Mapping[str, float]] | None = None
+        self._link_receive: Callable[[str, int], Mapping[str, float]] | None = None
         if link is not None and team is not None:
-            self.receive, self.publish, self._listen = team.receive, link.publish, link.receive
+            self.on_received, self.publish = team.receive, link.publish
+            self._link_receive = link.receive
         # recorded after the activations with a link: the exports, then what was received
         self.sent: tuple[float, ...] | None = None
         if link is not None:
@@ -266,10 +267,10 @@ class _Side:
         self.view: Mapping[str, float] = {}
         self._record = loop.recorder.record if loop.recorder is not None else None
 
-    def listen(self, tick: int) -> Mapping[str, float]:
+    def read_link(self, tick: int) -> Mapping[str, float]:
         """What has reached the robot of the others' team variables by ``tick``."""
-        if self._listen is not None:
-            self.view = self._listen(self.member.name, tick)
+        if self._link_receive is not None:
+            self.view = self._link_receive(self.member.name, tick)
         return self.view
 
     def record(self, time_s: float) -> None:
