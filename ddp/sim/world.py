@@ -81,8 +81,13 @@ def outline_edges(outlines: Sequence[np.ndarray]) -> Visible:
     return Visible(p, (ax * ey - ay * ex)[:, None], m, _NO_CIRCLES, _NO_CIRCLES[:, :1])
 
 
+_PI, _TAU = math.pi, 2 * math.pi
+_NO_BUMPS = (False, False, False, False)
+_NO_IR_NOISE = (0.0, 0.0, 0.0, 0.0)
+
+
 def wrap_angle(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+    return (a + _PI) % _TAU - _PI
 
 
 class World:
@@ -309,6 +314,13 @@ class SimRobot:
         self._build_robot(self.start)
         self._v = 0.0
         self._w = 0.0
+        sp = self.spec  # top speeds and a tick's accelerations (set_command)
+        self._limits = (
+            sp.max_speed_m_s,
+            sp.max_turn_rad_s,
+            sp.max_accel_m_s2 * self.dt_s,
+            sp.max_turn_accel_rad_s2 * self.dt_s,
+        )
         # dead reckoning: systematic errors drawn once, white noise per tick
         n = self.noise
         self._odom_scale = 1.0 + self.rng.normal(0.0, n.odom_dist_frac)
@@ -326,6 +338,8 @@ class SimRobot:
         self._dirs = np.vstack([np.cos(self._laser_angles), np.sin(self._laser_angles)])
         self._n_rays = nl
         self._mount_reach = self.spec.laser_x_m
+        self._fan_ahead = self.spec.laser_fov_deg <= 180.0  # no beam points backwards
+        self._bounding_radius = math.hypot(self.spec.length_m / 2, self.spec.width_m / 2)
         mx, my, ma = self.spec.ir_mounts()
         self._ir = [
             (
@@ -338,6 +352,14 @@ class SimRobot:
         ]
         self._ir_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.category)
         self._ir_hit = ffi.new("cpSegmentQueryInfo *")  # written by each infrared query
+        # what each infrared query passes to chipmunk, looked up once
+        self._ir_query = (
+            lib.cpSpaceSegmentQueryFirst,
+            self.space._space,
+            self._ir_hit,
+            ffi.NULL,
+            self._ir_filter,
+        )
         self._visible = None
         self._visible_tick = 0
         self._laser = np.full(nl, self.spec.laser_range_m)
@@ -363,6 +385,11 @@ class SimRobot:
         self.shape.elasticity = 0.0
         space = self.world.space
         space.add(self.body, self.shape)
+        self._handle = self.body._body  # chipmunk's cpBody, for the calls of every tick
+        # what Body.each_arbiter passes to chipmunk's iterator, made once (_update_contacts)
+        self._visitor = ffi.new_handle((self.body, self._visit, (), {}))
+        self._bumps = [False, False, False, False]
+        self._found = [False, False]
         # the body's pose (x, y, angle), read from pymunk once a tick after the step: the
         # sensors, the odometry and the ground truth of the tick all use it
         self._pose = (float(start.x), float(start.y), float(start.heading_rad))
@@ -386,24 +413,28 @@ class SimRobot:
 
     # -- stepping ----------------------------------------------------------------------
     def set_command(self, command: Command) -> None:
-        """The rate-limited (v, ω) of the coming tick."""
-        spec = self.spec
-        dt = self.dt_s
-        v_goal = min(max(command.v_m_s, -spec.max_speed_m_s), spec.max_speed_m_s)
-        w_goal = min(max(command.omega_rad_s, -spec.max_turn_rad_s), spec.max_turn_rad_s)
-        dv = spec.max_accel_m_s2 * dt
-        dw = spec.max_turn_accel_rad_s2 * dt
-        self._v += min(max(v_goal - self._v, -dv), dv)
-        self._w += min(max(w_goal - self._w, -dw), dw)
+        """The rate-limited (v, ω) of the coming tick: the goal clipped to the top speeds,
+        approached by at most an acceleration's worth of a tick (conditionals rather
+        than ``min(max(...))``: the same numbers, at a fraction of the calls)."""
+        vmax, wmax, dv, dw = self._limits
+        v_goal, w_goal = command.v_m_s, command.omega_rad_s
+        v_goal = -vmax if v_goal < -vmax else (vmax if v_goal > vmax else v_goal)
+        w_goal = -wmax if w_goal < -wmax else (wmax if w_goal > wmax else w_goal)
+        step = v_goal - self._v
+        self._v += -dv if step < -dv else (dv if step > dv else step)
+        step = w_goal - self._w
+        self._w += -dw if step < -dw else (dw if step > dw else step)
 
     def step(self, command: Command) -> None:
         """One tick of the world, which must have this robot alone (a closed loop)."""
         self.world.step(command)
 
     def after_step(self) -> None:
-        body = self.body
-        x, y = body.position
-        self._pose = (x, y, body.angle)
+        """Read the body's pose from chipmunk (what ``body.position`` and ``body.angle``
+        return, without building a ``Vec2d``), then the contacts and the odometry."""
+        handle = self._handle
+        p = lib.cpBodyGetPosition(handle)
+        self._pose = (p.x, p.y, lib.cpBodyGetAngle(handle))
         self._update_contacts()
         self._update_odometry()
 
@@ -418,28 +449,36 @@ class SimRobot:
         self._pose = self._last = (float(x), float(y), body.angle)
 
     def _update_contacts(self) -> None:
-        bumps = [False, False, False, False]
-        found = [False, False]
-        body = self.body
-        robots = self.world.robots
-
-        def visit(arbiter: pymunk.Arbiter) -> None:
-            for cp in arbiter.contact_point_set.points:
-                found[0] = True
-                local = body.world_to_local(cp.point_a)
-                front = local.x >= 0
-                left = local.y >= 0
-                bumps[(0 if front else 2) + (0 if left else 1)] = True
-            shapes = arbiter.shapes
-            if any(r is not self and r.shape in shapes for r in robots):
-                found[1] = True
-
-        body.each_arbiter(visit)
-        self._bumpers = (bumps[0], bumps[1], bumps[2], bumps[3])
-        self._contact = found[0]
-        self.robot_contact = found[1]
-        if found[0]:
+        """Bumpers, contact and robot contact from the body's arbiters (what it touches
+        after the step). ``Body.each_arbiter``, called with a handle made once: pymunk's
+        method makes one per call, which costs more than the (rare) contacts."""
+        self._bumps = [False, False, False, False]
+        self._found = [False, False]
+        lib.cpBodyEachArbiter(self._handle, lib.ext_cpBodyArbiterIteratorFunc, self._visitor)
+        if self._found[0]:
+            bumps = self._bumps
+            self._bumpers = (bumps[0], bumps[1], bumps[2], bumps[3])
+            self._contact = True
+            self.robot_contact = self._found[1]
             self._v = min(self._v, 0.0) if bumps[0] or bumps[1] else self._v
+        else:
+            self._bumpers = _NO_BUMPS
+            self._contact = False
+            self.robot_contact = self._found[1]
+
+    def _visit(self, arbiter: pymunk.Arbiter) -> None:
+        """One arbiter of the body: its contact points set the bumpers of their quadrants;
+        another robot's shape in it is a robot contact."""
+        bumps, found, body = self._bumps, self._found, self.body
+        for cp in arbiter.contact_point_set.points:
+            found[0] = True
+            local = body.world_to_local(cp.point_a)
+            front = local.x >= 0
+            left = local.y >= 0
+            bumps[(0 if front else 2) + (0 if left else 1)] = True
+        shapes = arbiter.shapes
+        if any(r is not self and r.shape in shapes for r in self.world.robots):
+            found[1] = True
 
     def _update_odometry(self) -> None:
         lx, ly, la = self._last
@@ -456,8 +495,8 @@ class SimRobot:
             ds_m, dth_m = ds, dth
         ox, oy, oa = self._odom
         self._odom = Pose(
-            ox + ds_m * math.cos(oa), oy + ds_m * math.sin(oa), wrap_angle(oa + dth_m)
-        )
+            ox + ds_m * math.cos(oa), oy + ds_m * math.sin(oa), (oa + dth_m + _PI) % _TAU - _PI
+        )  # wrap_angle, inline
 
     # -- observation -------------------------------------------------------------------
     def sense(self) -> Readings:
@@ -495,24 +534,17 @@ class SimRobot:
         """The four side ranges: chipmunk's first-hit segment query per sensor, called
         directly (``Space.segment_query_first`` is the same query, and builds vectors and
         a result object for each call)."""
-        n = self.noise
+        query, space, info, null, filt = self._ir_query
+        reach, sigma = self.spec.ir_range_m, self.noise.ir_m
+        noise_ir = self._noise_block[k, -4:].tolist() if sigma else _NO_IR_NOISE
         ir = []
-        query, space, info, null = (
-            lib.cpSpaceSegmentQueryFirst,
-            self.space._space,
-            self._ir_hit,
-            ffi.NULL,
-        )
-        filt = self._ir_filter
-        reach = self.spec.ir_range_m
-        noise_ir = self._noise_block[k, -4:].tolist() if n.ir_m else (0.0, 0.0, 0.0, 0.0)
         for (mx, my, dx, dy), e in zip(self._ir, noise_ir, strict=True):
             ox, oy = x + c * mx - s * my, y + s * mx + c * my
             hit = query(
                 space, (ox, oy), (ox + c * dx - s * dy, oy + s * dx + c * dy), 0.0, filt, info
             )
-            r = reach if hit == null else info.alpha * reach
-            ir.append(min(max(r + n.ir_m * e, 0.0), reach))
+            r = (reach if hit == null else info.alpha * reach) + sigma * e
+            ir.append(0.0 if r < 0.0 else (reach if r > reach else r))  # min(max(r, 0), reach)
         return np.array(ir)
 
     def _scan(self, x: float, y: float, c: float, s: float) -> None:
@@ -531,16 +563,25 @@ class SimRobot:
         dirs = rot @ self._dirs
         self._laser = self.caster.cast(origins, dirs, self._ray_range, self._visible)
         if len(self.world.robots) > 1:
-            self._see_robots(x, y, origins, dirs)
+            self._see_robots(x, y, c, s, origins, dirs)
 
-    def _see_robots(self, x: float, y: float, origins: np.ndarray, dirs: np.ndarray) -> None:
-        """The other robots' bodies within the laser's reach shorten its beams."""
+    def _see_robots(
+        self, x: float, y: float, c: float, s: float, origins: np.ndarray, dirs: np.ndarray
+    ) -> None:
+        """The other robots' bodies within the laser's reach, and not behind it, shorten
+        its beams."""
         reach = self.spec.laser_range_m + self.spec.length_m
+        # beams of a fan up to 180 degrees point into the half-plane ahead of the laser: a
+        # body wholly behind it (its bounding circle, with a margin) is hit by none
+        lx, ly = x + c * self._mount_reach, y + s * self._mount_reach
+        ahead = self._fan_ahead
         boxes = []
         for r in self.world.robots:
             if r is not self:
                 rx, ry, _ = r._pose
-                if math.hypot(rx - x, ry - y) < reach:
+                if math.hypot(rx - x, ry - y) < reach and (
+                    not ahead or (rx - lx) * c + (ry - ly) * s > -r._bounding_radius - 1e-6
+                ):
                     boxes.append(r.outline_world())
         if not boxes:
             return

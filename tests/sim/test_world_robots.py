@@ -133,3 +133,56 @@ def test_a_world_with_several_robots_steps_them_together_only():
         w.step(Command(0.1, 0.0))
     with pytest.raises(ValueError, match="two robots named"):
         w.add_robot("r2", start="facing")
+
+
+def _beam_hits_box(o, d, corners) -> float:
+    """Distance along the ray o + t d to the rectangle's edges (inf: none), by
+    intersecting each edge as a 2x2 linear system (an oracle apart from the caster)."""
+    best = math.inf
+    for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        m = np.array([[d[0], -ex], [d[1], -ey]])
+        if abs(np.linalg.det(m)) < 1e-12:
+            continue
+        t, u = np.linalg.solve(m, [ax - o[0], ay - o[1]])
+        if t > 0 and -1e-9 <= u <= 1 + 1e-9:
+            best = min(best, t)
+    return best
+
+
+@pytest.mark.parametrize(
+    ("behind_m", "y", "heading_deg"),
+    [(0.0, 2.6, 90.0), (0.0, 1.4, -90.0), (0.05, 2.9, 0.0), (0.2, 1.2, 0.0)],
+    ids=["abeam-left", "abeam-right", "straddling-left", "straddling-right"],
+)
+def test_the_laser_sees_a_robot_level_with_it(behind_m, y, heading_deg):
+    # r2 level with r1's laser (centre on the laser's 90-degree line) or straddling the
+    # line through the laser across the heading (centre behind it, its front ahead):
+    # the side beams still find it, at the distance an independent oracle computes
+    w = World(parse_arena(HALL), seed=0, noise=Noise.ideal(), start="west", name="r1")
+    r2 = w.add_robot("r2", start="far")
+    lx = 1.0 + SPEC.laser_x_m
+    r2.place(lx - behind_m, y, math.radians(heading_deg))
+    hl, hw = SPEC.length_m / 2, SPEC.width_m / 2
+    x2, y2, a2 = r2._pose
+    c, s = math.cos(a2), math.sin(a2)
+    corners = [
+        (x2 + c * px - s * py, y2 + s * px + c * py)
+        for px, py in [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
+    ]
+    laser = w.robots[0].sense().laser_m
+    seen = 0
+    for k, angle in enumerate(SPEC.laser_angles()):
+        t = _beam_hits_box((lx, 2.0), (math.cos(angle), math.sin(angle)), corners)
+        assert laser[k] <= t + 1e-9, f"beam {k} misses r2 at {t:.3f} m"
+        seen += t < SPEC.laser_range_m
+    assert seen > 0
+
+
+def test_a_robot_behind_the_laser_leaves_the_scan_as_it_is_alone():
+    noise = Noise()
+    alone = World(parse_arena(HALL), seed=5, noise=noise, start="facing", name="r1")
+    team = World(parse_arena(HALL), seed=5, noise=noise, start="facing", name="r1")
+    r2 = team.add_robot("r2", start="far")
+    r2.place(5.0, 2.0, 0.0)  # right behind r1 (which looks toward -x), nearly touching
+    np.testing.assert_array_equal(alone.sense().laser_m, team.robots[0].sense().laser_m)
