@@ -6,6 +6,8 @@ A low-level behavior (LLB) gives an on-force, an off-force (eqs. 3-4) and a targ
 and ``a``, a mapping from behavior name to the previous tick's activation. A behavior
 must list the behaviors it reads in ``reads``; a behavior may be modulated only by
 behaviors of the same or a higher level (an HLB reading an LLB is a definition error).
+``inhibited_by`` names behaviors that switch it off while active, applied by the engine
+to the forces the behavior returns.
 
 ```python
 class Wander(LowLevelBehavior):
@@ -40,6 +42,10 @@ class Behavior:
     reads: ClassVar[tuple[str, ...]] = ()
     initial: ClassVar[float] = 0.0
     timescale: ClassVar[float | None] = None  # None: 1 for LLBs, Dynamics.hlb_timescale for HLBs
+    # (name, k) pairs: while that behavior is active it switches this one off, whatever
+    # its forces say: the engine multiplies the on-force by 1 - α_name and adds k · α_name
+    # (1/s) to the off-force (an inhibition written once, not in every force)
+    inhibited_by: ClassVar[tuple[tuple[str, float], ...]] = ()
 
     def __init__(self, name: str | None = None, **params: Any) -> None:
         self.name = name or type(self).__name__

@@ -54,7 +54,16 @@ def check_inventory(behaviors: Sequence[Behavior]) -> None:
             raise BehaviorDefinitionError(f"{b.name}: level 0 behaviors must be LLBs with a target")
         levels[b.name] = b.level
     for b in behaviors:
-        for r in b.reads:
+        for r, k in b.inhibited_by:
+            if r not in levels:
+                raise BehaviorDefinitionError(f"{b.name} is inhibited by unknown behavior '{r}'")
+            if r == b.name:
+                raise BehaviorDefinitionError(f"{b.name} cannot inhibit itself")
+            if isinstance(k, bool) or not isinstance(k, int | float) or not 0.0 <= k < np.inf:
+                raise BehaviorDefinitionError(
+                    f"{b.name}: the inhibition by {r} needs a finite k >= 0, not {k!r}"
+                )
+        for r in (*b.reads, *(r for r, _ in b.inhibited_by)):
             if r not in levels:
                 raise BehaviorDefinitionError(f"{b.name} reads unknown behavior '{r}'")
             if levels[r] < b.level:
@@ -108,6 +117,12 @@ class Engine:
         self._off_fns = [b.off_force for b in self.behaviors]
         self._target_fns = [b.target for b in self.llbs]
         self._timescale = self.timescale.tolist()
+        # (inhibited, inhibitor, k) by index, in inventory order (Behavior.inhibited_by)
+        self._inhibitions = [
+            (i, self.behavior_names.index(r), float(k))
+            for i, b in enumerate(self.behaviors)
+            for r, k in b.inhibited_by
+        ]
         self._llb_list = self.llb_index.tolist()
         # the influence as (|I|, sign+) per behavior, and the array it was made from
         self._oct: list[tuple[float, float]] | None = None
@@ -145,6 +160,10 @@ class Engine:
         # activations integrate in double precision, as the array code would
         self._on = on = [float(f(p, a)) for f in self._on_fns]
         self._off = off = [float(f(p, a)) for f in self._off_fns]
+        for i, j, k in self._inhibitions:
+            inhibitor = alpha[j]
+            on[i] *= 1.0 - inhibitor
+            off[i] += k * inhibitor
         targets = [f(p, a) for f in self._target_fns]
         if self.influence is not self._oct_of:  # a new column (set_influence replaces it)
             self._oct, self._oct_of = oct_pairs(self.influence), self.influence

@@ -159,3 +159,66 @@ def test_a_step_is_the_array_code_of_eqs_1_to_5():
         assert engine.activations.tolist() == alpha.tolist()
         assert engine.reference == want
         assert engine.on.tolist() == on.tolist() and engine.off.tolist() == off.tolist()
+
+
+class Halt(HighLevelBehavior):
+    def on_force(self, p, a):
+        return p["halt"]
+
+
+class Obedient(LowLevelBehavior):
+    """Go's forces, switched off by Halt."""
+
+    inhibited_by = (("Halt", 12.0),)
+
+    def on_force(self, p, a):
+        return 3.0 + p["go"]
+
+    def off_force(self, p, a):
+        return 0.5
+
+    def target(self, p, a):
+        return (0.0, 0.5)
+
+
+def test_an_inhibition_scales_the_on_force_and_adds_to_the_off_force():
+    """The forces the engine integrates are the behavior's own, on * (1 - α_Halt) and
+    off + k α_Halt (written out here, not taken from the engine)."""
+    engine = Engine([Obedient(), Halt()])
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        p = {"go": rng.uniform(0, 2), "halt": rng.choice([0.0, 6.0])}
+        halt = engine.activation("Halt")
+        engine.step(p)
+        assert engine.on[0] == (3.0 + p["go"]) * (1.0 - halt)
+        assert engine.off[0] == 0.5 + 12.0 * halt
+    engine = Engine([Obedient(), Halt()])
+    for _ in range(200):  # a Halt held high switches the behavior off
+        engine.step({"go": 1.0, "halt": 0.0})
+    assert engine.activation("Obedient") > 0.8
+    for _ in range(200):
+        engine.step({"go": 1.0, "halt": 6.0})
+    assert engine.activation("Halt") > 0.9 and engine.activation("Obedient") < 0.05
+
+
+@pytest.mark.parametrize(
+    ("inhibition", "message"),
+    [
+        (("Nobody", 1.0), "inhibited by unknown behavior 'Nobody'"),
+        (("Obedient", 1.0), "cannot inhibit itself"),
+        (("Halt", -1.0), "finite k >= 0"),
+        (("Halt", float("inf")), "finite k >= 0"),
+        (("Halt", "1"), "finite k >= 0"),
+    ],
+)
+def test_a_bad_inhibition_is_a_definition_error(inhibition, message):
+    with pytest.raises(BehaviorDefinitionError, match=message):
+        Engine([Obedient(inhibited_by=(inhibition,)), Halt()])
+
+
+def test_an_hlb_may_not_be_inhibited_by_an_llb():
+    class Bossy(HighLevelBehavior):
+        inhibited_by = (("Go", 1.0),)
+
+    with pytest.raises(BehaviorDefinitionError, match="may not modulate"):
+        Engine([Go(), Bossy()])

@@ -134,23 +134,13 @@ class ClearDoor(LowLevelBehavior):
 
 def yielding(cls: type[Behavior]) -> type[Behavior]:
     """``cls`` switched off while Yield is active (its name stays, so the influence
-    matrix and the chronicles still name it): its on-force times ``1 - Yield``, its
-    off-force plus ``K_YIELD * Yield``."""
-    base_on, base_off = cls.on_force, cls.off_force  # looked up once, not at every call
-
-    def on_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
-        return base_on(self, p, a) * (1.0 - a["Yield"])
-
-    def off_force(self: Any, p: Any, a: Mapping[str, float]) -> float:
-        return base_off(self, p, a) + K_YIELD * a["Yield"]
-
+    matrix and the chronicles still name it): inhibited by Yield, its on-force times
+    ``1 - Yield``, its off-force plus ``K_YIELD * Yield`` (``Behavior.inhibited_by``)."""
     return type(
         cls.__name__,
         (cls,),
         {
-            "reads": (*cls.reads, "Yield"),
-            "on_force": on_force,
-            "off_force": off_force,
+            "inhibited_by": (*cls.inhibited_by, ("Yield", K_YIELD)),
             "__doc__": f"{cls.__doc__ or cls.__name__} Yields (see ddp.domains.office.team).",
         },
     )
@@ -189,6 +179,8 @@ class DoorCourtesy:
         self._none = MappingProxyType({"DoorClaim": 0.0, "DoorX": 0.0, "DoorY": 0.0})  # shared
         self.claim: tuple[float, float] | None = None
         self._index: tuple[int, int, int] | None = None
+        # where the doors were last looked up, and the nearest one's distance
+        self._near = (0.0, 0.0, 0.0)
 
     def _pose(self, state: Any) -> tuple[float, float]:
         est = state.pose_estimate
@@ -207,19 +199,32 @@ class DoorCourtesy:
             )
         x, y = self._pose(state)
         self.claim = None
-        if self.doors:
-            near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2)
-            dist = math.hypot(near[0] - x, near[1] - y)
-            if dist < max(self.claim_m, self.doorway_m):  # else no claim, whatever is active
-                yield_, turn, go = self._index
-                act = state.engine.activations
-                if act[yield_] < 0.5 and (
-                    dist < self.doorway_m or (dist < self.claim_m and max(act[turn], act[go]) > 0.5)
-                ):
-                    self.claim = near
+        found = self._door_within_reach(x, y)
+        if found is not None:  # else no claim, whatever is active
+            near, dist = found
+            yield_, turn, go = self._index
+            act = state.engine.activations
+            if act[yield_] < 0.5 and (
+                dist < self.doorway_m or (dist < self.claim_m and max(act[turn], act[go]) > 0.5)
+            ):
+                self.claim = near
         if self.claim is None:
             return self._none
         return {"DoorClaim": 1.0, "DoorX": self.claim[0], "DoorY": self.claim[1]}
+
+    def _door_within_reach(self, x: float, y: float) -> tuple[tuple[float, float], float] | None:
+        """The door nearest (x, y) and its distance if that is less than ``claim_m`` or
+        ``doorway_m`` (a door it may claim), else None. The doors are looked up only
+        when they may be that near: the distance at the last look-up minus how far the
+        robot has moved since is a lower bound."""
+        reach = max(self.claim_m, self.doorway_m)
+        x0, y0, dist = self._near
+        if dist - math.hypot(x - x0, y - y0) > reach + 1e-9 or not self.doors:
+            return None
+        near = min(self.doors, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2)
+        dist = math.hypot(near[0] - x, near[1] - y)
+        self._near = (x, y, dist)
+        return (near, dist) if dist < reach else None
 
     def clear(self, state: Any) -> bool:
         """Done, the robot may stand still once it is out of every doorway (it stopped
