@@ -50,5 +50,6 @@ class MotorController:
 
     def command(self, direction_rad: float, velocity_m_s: float) -> Command:
         w = self.turn_gain_per_s * direction_rad
-        w = min(max(w, -self.max_turn_rad_s), self.max_turn_rad_s)
-        return Command(velocity_m_s, w)
+        top = self.max_turn_rad_s
+        # min(max(w, -top), top), without the two calls (it runs every tick)
+        return Command(velocity_m_s, -top if w < -top else (top if w > top else w))

@@ -117,9 +117,11 @@ class TeamLink:
                     queue: collections.deque = collections.deque()
                     self._outboxes[sender].append(queue)
                     self._inboxes[receiver].append(queue)
-        # per sender: its names, their keys and its outboxes (what publish reads)
+        # per sender: its names, their keys, its outboxes and its declared names (what
+        # publish reads)
         self._senders = {
-            r: (self.exports[r], self._keys[r], self._outboxes[r]) for r in self.exports
+            r: (self.exports[r], self._keys[r], self._outboxes[r], self._declared[r])
+            for r in self.exports
         }
         self._views = {
             receiver: {
@@ -148,18 +150,21 @@ class TeamLink:
     def publish(self, robot: str, tick: int, values: Mapping[str, float]) -> tuple[float, ...]:
         """``robot``'s exports of ``tick`` (all its names); a name it does not export is a
         KeyError. Returns the values sent, in the order of its exports."""
-        names, keys, outboxes = self._senders[robot]
-        if values.keys() != self._declared[robot]:
+        names, keys, outboxes, declared = self._senders[robot]
+        if values.keys() != declared:
             self._refuse(robot, values)
-        vals = tuple(map(float, map(values.__getitem__, names)))
+        vals = tuple([float(values[n]) for n in names])
         self.board._values.update(zip(keys, vals, strict=True))  # declared: owned by robot
         message = (tick + self._lag, keys, vals)
         self.sent += len(outboxes)
-        loss = self.settings.loss
-        for queue in outboxes:
-            if loss and self._lost():
-                self.lost += 1
-            else:
+        if self.settings.loss:
+            for queue in outboxes:
+                if self._lost():
+                    self.lost += 1
+                else:
+                    queue.append(message)
+        else:
+            for queue in outboxes:
                 queue.append(message)
         return vals
 
