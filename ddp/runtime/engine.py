@@ -108,7 +108,8 @@ class Engine:
         self.activations = np.array([b.initial for b in self.behaviors], dtype=float)
         self._on: list[float] = [0.0] * len(self.behaviors)
         self._off: list[float] = [0.0] * len(self.behaviors)
-        self.targets: list[tuple[float, float]] = [(0.0, 0.0)] * len(self.llbs)
+        # the last tick's LLB targets; None for an LLB at exactly 0 (not asked: no say)
+        self.targets: list[tuple[float, float] | None] = [None] * len(self.llbs)
         self.reference = (0.0, 0.0)  # RobotDirection (rad), RobotVelocity (m/s), eq. 5
         self.influence: np.ndarray | None = None
         self.percepts: Any = None
@@ -164,19 +165,25 @@ class Engine:
             inhibitor = alpha[j]
             on[i] *= 1.0 - inhibitor
             off[i] += k * inhibitor
-        targets = [f(p, a) for f in self._target_fns]
         if self.influence is not self._oct_of:  # a new column (set_influence replaces it)
             self._oct, self._oct_of = oct_pairs(self.influence), self.influence
         new = integrate(alpha, on, off, self._timescale, self.dynamics, self.dt_s, self._oct)
         self.activations = np.array(new)
-        self.targets = targets
-        # eq. 5 over the LLBs, as mixer.mix computes it (inline: it runs every tick)
+        # eq. 5 over the LLBs, as mixer.mix computes it (inline: it runs every tick). An
+        # LLB at exactly 0 adds nothing to any sum: its target is not asked for (None)
+        targets: list[tuple[float, float] | None] = []
         total = direction = velocity = 0
-        for i, t in zip(self._llb_list, targets, strict=True):
+        for i, target in zip(self._llb_list, self._target_fns, strict=True):
             w = new[i]
+            if w == 0.0:
+                targets.append(None)
+                continue
+            t = target(p, a)
+            targets.append(t)
             total += w
             direction += w * t[0]
             velocity += w * t[1]
+        self.targets = targets
         total = float(total) + self.epsilon
         direction, velocity = float(direction / total), float(velocity / total)
         self.reference = (direction, velocity)

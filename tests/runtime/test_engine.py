@@ -222,3 +222,32 @@ def test_an_hlb_may_not_be_inhibited_by_an_llb():
 
     with pytest.raises(BehaviorDefinitionError, match="may not modulate"):
         Engine([Go(), Bossy()])
+
+
+class Asked(LowLevelBehavior):
+    """Counts the ticks its target is asked for; its target is no number at all."""
+
+    asked = 0
+
+    def on_force(self, p, a):
+        return p["asked_on"]
+
+    def off_force(self, p, a):
+        return 5.0 * (1.0 - p["asked_on"])
+
+    def target(self, p, a):
+        Asked.asked += 1
+        return (float("nan"), float("nan"))
+
+
+def test_an_llb_at_zero_has_no_say_and_is_not_asked_for_its_target():
+    engine = Engine([Go(), Asked()])
+    engine.step({"go": 4.0, "asked_on": 0.0})  # the first tick checks every behavior's reads
+    Asked.asked = 0
+    for _ in range(40):
+        engine.step({"go": 4.0, "asked_on": 0.0})
+    assert engine.activation("Asked") == 0.0
+    assert Asked.asked == 0 and engine.targets[1] is None
+    assert engine.reference[1] == pytest.approx(0.5, abs=1e-3)  # Go's target alone
+    engine.step({"go": 4.0, "asked_on": 3.0})  # active: asked, and its NaN mixes in
+    assert Asked.asked == 1 and np.isnan(engine.reference[1])
