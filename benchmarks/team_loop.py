@@ -1,7 +1,7 @@
 """Closed-loop speed with 1, 2 and 4 robots on one floor, and what the runs achieved.
 
     python benchmarks/team_loop.py [--robots 1 2 4] [--speed-seconds 60] [--seeds 0 1]
-        [--repeat 1] [--no-errands]
+        [--repeat 1] [--no-errands] [--processes N]
 
 Every robot runs the whole stack of examples/two_robots (physics, sensing, DD engine with
 the team inventory, recorder, online recognition, Monte Carlo localization, belief base,
@@ -11,7 +11,8 @@ same floor. Speed: simulated seconds per wall second of the run (assembly exclud
 over the first ``--speed-seconds``, while every robot is still on its errand, best of
 ``--repeat``; and the same without the one-off costs inside it (each robot's first plan
 in its hooks' start, and its recorder's closing Parquet writes), which do not grow with
-the simulated time. Outcome: the whole run (up to 600 s,
+the simulated time (with several processes, those of the first process's robots: the
+others' run at the same time). Outcome: the whole run (up to 600 s,
 until every robot is done), the errands done and the robot-robot contacts by ground
 truth. Target: the two-robot loop at least 100x real time. It prints figures; it asserts
 nothing.
@@ -94,12 +95,14 @@ def _time_one_offs(loops: list) -> dict[str, float]:
     return once
 
 
-def measure(n: int, seed: int, seconds: float, folder: Path) -> dict:
+def measure(n: int, seed: int, seconds: float, folder: Path, processes: int | None) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text() + EXTRA_STARTS)
     text = scenario_text(n).replace("../../", str(EXAMPLE.parents[1]) + "/")
     (folder / "scenario.toml").write_text(text)
     parts = prepare(folder, seed=seed, out=folder / f"run-{seed}", overwrite=True)
+    if n > 1 and processes is not None:
+        parts.team_loop.processes = processes
     once = _time_one_offs([r.loop for r in parts.robots] if n > 1 else [parts.loop])
     try:
         t0 = time.perf_counter()
@@ -130,6 +133,12 @@ def main() -> None:
     ap.add_argument("--no-errands", action="store_true", help="speed only, no whole runs")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     ap.add_argument("--repeat", type=int, default=1, help="runs per seed; the fastest counts")
+    ap.add_argument(
+        "--processes",
+        type=int,
+        default=None,
+        help="the team's processes (default: examples/two_robots' [team] processes)",
+    )
     args = ap.parse_args()
     print(
         f"{'robots':>6} {'x real time':>12} {'us/robot-tick':>14} {'without one-offs':>17} "
@@ -141,7 +150,9 @@ def main() -> None:
             for seed in args.seeds:
                 best = None
                 for rep in range(args.repeat):
-                    r = measure(n, seed, args.speed_seconds, Path(tmp) / f"{n}-{seed}-{rep}")
+                    r = measure(
+                        n, seed, args.speed_seconds, Path(tmp) / f"{n}-{seed}-{rep}", args.processes
+                    )
                     if best is None or r["wall"] < best["wall"]:
                         best = r
                 assert best is not None
@@ -149,7 +160,7 @@ def main() -> None:
                 loop_speeds.append(best["sim"] / best["loop_wall"])
                 per_tick.append(best["wall"] / best["ticks"] / n * 1e6)
                 if not args.no_errands:
-                    whole = measure(n, seed, 600.0, Path(tmp) / f"{n}-{seed}-whole")
+                    whole = measure(n, seed, 600.0, Path(tmp) / f"{n}-{seed}-whole", args.processes)
                     done += whole["done"]
                     total += whole["robots"]
                     contacts += whole["contacts"]

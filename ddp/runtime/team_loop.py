@@ -11,14 +11,25 @@ is done: its behaviors go on (without an operator; ``member.receive`` sees that 
 has a stop reason) until it is out of the others' way (``member.clear``: the office's
 robots leave a doorway first; at most ``TeamLoop.MAX_CLEAR_S``), then it stands
 still, still recorded; the run ends when every robot stands or the time is up.
+
+With ``processes`` > 1 the robots' loops run in forked processes, each stepping its own
+copy of the world in lockstep with the others (see :class:`TeamLoop`); the run is the
+same, bit for bit.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
+import pickle
+import signal
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+from ddp.command import Command
+from ddp.runtime import lockstep
 from ddp.runtime.loop import (
     INTERRUPTED,
     ClosedLoop,
@@ -74,19 +85,43 @@ class TeamResult:
     stop_reason: str | None
     robots: dict[str, LoopResult]
     robot_contacts: int  # ticks on which two robots touched (ground truth)
+    # the robots another process ran: what run.json says of each (TeamLoop.describe), as
+    # that process computed it; None if it did not report (a run cut by a second Ctrl-C)
+    remote: dict[str, dict | None] = field(default_factory=dict)
 
 
 class TeamLoop:
-    """Runs the members' loops in one world (see the module docstring)."""
+    """Runs the members' loops in one world (see the module docstring).
+
+    With ``processes`` > 1 (and :func:`ddp.runtime.lockstep.available`), the robots run
+    in that many processes (robot k in process k mod processes; the first robot in this
+    one): each process steps its own copy of the world with every robot's command and
+    runs the loops of its robots alone; twice a tick they swap the commands and the team
+    variables (:class:`ddp.runtime.lockstep.Lockstep`). The run is the same, bit for bit,
+    as in one process; the robots' poses are compared every tick to make sure. Each
+    process writes its robots' files; ``describe`` (if set) gives what run.json says of
+    a robot, computed by the process that ran it.
+    """
 
     MAX_CLEAR_S = 20.0  # a robot done stands still after this long, out of the way or not
 
-    def __init__(self, world: World, members: Sequence[Member], link: TeamLink | None) -> None:
+    def __init__(
+        self,
+        world: World,
+        members: Sequence[Member],
+        link: TeamLink | None,
+        processes: int = 1,
+        describe: Callable[[Member], dict] | None = None,
+    ) -> None:
         if len(members) != len(world.robots):
             raise ValueError("one member per robot of the world")
+        if processes < 1:
+            raise ValueError("processes must be at least 1")
         self.world = world
         self.members = list(members)
         self.link = link
+        self.processes = processes
+        self.describe = describe
 
     def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> TeamResult:
         """Run for ``seconds`` of simulated time or until every robot has stopped.
@@ -97,38 +132,110 @@ class TeamLoop:
         first = self.members[0].loop.state
         with graceful_interrupts(first):
             try:
-                return self._run(seconds, progress, first)
+                n = min(self.processes, len(self.members))
+                if n > 1 and lockstep.available():
+                    return self._run_in_processes(n, seconds, progress, first)
+                local = [True] * len(self.members)
+                return self._run(seconds, progress, first, local, None)
             except BaseException:
                 self.world.close()
                 raise
 
+    def _run_in_processes(
+        self,
+        n: int,
+        seconds: float,
+        progress: Callable[[int, int], None] | None,
+        first: LoopState,
+    ) -> TeamResult:
+        """Fork ``n - 1`` processes, each running its robots (robot k in process k mod n),
+        this one the others; wait for them."""
+        step = lockstep.Lockstep(n)
+        owner = [k % n for k in range(len(self.members))]
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pids: list[int] = []
+        for index in range(1, n):
+            pid = os.fork()
+            if pid == 0:  # pragma: no cover - the child's coverage is not collected
+                self._child(step, index, owner, seconds, first)
+            pids.append(pid)
+        step.alive = lambda i: _alive(pids[i - 1])
+        try:
+            return self._run(seconds, progress, first, [o == 0 for o in owner], step)
+        finally:
+            for pid in pids:
+                _reap(pid)
+            step.close()
+
+    def _child(
+        self,
+        step: lockstep.Lockstep,
+        index: int,
+        owner: list[int],
+        seconds: float,
+        first: LoopState,
+    ) -> None:
+        """A forked process: run its robots, then leave without running this process's
+        clean-ups (they belong to the parent)."""
+        code = 1
+        try:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent hears Ctrl-C, and says
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
+            parent = os.getppid()
+            step.index = index
+            step.alive = lambda i: os.getppid() == parent
+            self._run(seconds, None, first, [o == index for o in owner], step)
+            code = 0
+        except BaseException:  # noqa: S110 - told to the others by _run (step.fail)
+            pass
+        finally:
+            os._exit(code)
+
     def _run(
-        self, seconds: float, progress: Callable[[int, int], None] | None, first: LoopState
+        self,
+        seconds: float,
+        progress: Callable[[int, int], None] | None,
+        first: LoopState,
+        local: list[bool],
+        step: lockstep.Lockstep | None,
     ) -> TeamResult:
         world, members = self.world, self.members
         n = round(seconds / world.dt_s)
         status = RunStatus.COMPLETED
         tick = 0
+        interrupted = False  # with several processes: Ctrl-C, as the first process said
+        remote: dict[str, dict | None] = {
+            m.name: None for m, own in zip(members, local, strict=True) if not own
+        }
         try:
             sides = [
-                _Side(m, robot, self.link) for m, robot in zip(members, world.robots, strict=True)
+                _Side(m, robot, self.link, mine)
+                for m, robot, mine in zip(members, world.robots, local, strict=True)
             ]
+            own = [side for side in sides if side.local]
+            if step is not None:
+                for side in own:  # events go to the first process's listener, in turn
+                    side.forward(step.index != 0)
             for side in sides:
+                side.read_link(0)
+            for side in own:
                 st = side.state
                 st.truth = side.truth()
-                side.read_link(0)
                 side.record(0.0)
                 for hook in side.member.loop.hooks:
                     start = getattr(hook, "on_start", None)
                     if start is not None:
                         start(st)
-            for side in sides:
+            for side in own:
                 side.on_ticks = [hook.on_tick for hook in side.member.loop.hooks]
             commands: list[Any] = [None] * len(sides)
             for tick in range(1, n + 1):
                 for i, side in enumerate(sides):
-                    m, st = side.member, side.state
                     view = side.read_link(tick)  # a robot that stands records it too
+                    if not side.local:
+                        continue  # (read all the same: the link is the same in every process)
+                    m, st = side.member, side.state
                     if m.finished:
                         commands[i] = None
                         continue
@@ -136,9 +243,11 @@ class TeamLoop:
                         side.on_received(view, st)
                     st.readings = readings = side.sense()
                     commands[i] = side.step(readings)
+                if step is not None:
+                    self._swap_commands(step, sides, commands, tick)
                 world.step_all(commands)
                 time_s = tick * world.dt_s
-                for side in sides:
+                for side in own:
                     m, st = side.member, side.state
                     st.truth = side.truth()
                     if not m.finished:
@@ -147,18 +256,25 @@ class TeamLoop:
                             on_tick(tick, time_s, st)
                         if side.exports is not None:
                             m.exported = side.exports(st)
+                stop_all = first.interrupted if step is None else interrupted
+                ends = {
+                    i: self._end(side.member, side.state, tick, time_s, stop_all)
+                    for i, side in enumerate(sides)
+                    if side.local
+                }
+                if step is not None:
+                    interrupted = self._swap_ends(step, sides, ends, first)
+                for i, side in enumerate(sides):
+                    m = side.member
                     if side.publish is not None:  # a stopped robot's zeros too
                         side.sent = side.publish(m.name, tick, m.exported)
-                    side.record(time_s)
-                    if not m.finished and (st.stop_reason is not None or first.interrupted):
-                        if m.result is None:  # done: when, and why
-                            done = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
-                            m.result = LoopResult(tick, time_s, done, st.stop_reason, {})
-                        if first.interrupted or self._clear(m, st, tick):
-                            self._stop(m)
+                    if side.local:
+                        side.record(time_s)
+                    if ends.get(i):
+                        self._stop(m)
                 if progress is not None and tick % 40 == 0:
                     progress(tick, n)
-                if first.interrupted:
+                if first.interrupted if step is None else interrupted:
                     status = RunStatus.INTERRUPTED
                     break
                 if all(m.finished for m in members):
@@ -167,12 +283,21 @@ class TeamLoop:
         except KeyboardInterrupt:  # a second Ctrl-C during a tick
             status = RunStatus.INTERRUPTED
             first.interrupted = True
-        except BaseException:
-            self._finish(raising=False)
+            if step is not None:  # the other processes finish their robots, and leave
+                step.fail("interrupted (Ctrl-C)")
+                step = None
+        except BaseException as exc:
+            if step is not None:
+                step.fail(self._failure(exc, local))
+            self._finish(raising=False, local=local)
             raise
         time_s = tick * world.dt_s
-        for m in members:
+        for m, mine in zip(members, local, strict=True):
             st = m.loop.state
+            if not mine:
+                if m.result is None:  # a robot of another process that did not report
+                    m.result = LoopResult(tick, time_s, RunStatus.INTERRUPTED, INTERRUPTED, {})
+                continue
             if first.interrupted:
                 st.interrupted = True
                 st.stop_reason = st.stop_reason or INTERRUPTED
@@ -184,7 +309,14 @@ class TeamLoop:
                     st.stop_reason,
                     {},
                 )
-        self._finish(raising=True)
+        try:
+            self._finish(raising=True, local=local)
+            if step is not None:
+                self._swap_reports(step, local, remote)
+        except BaseException as exc:
+            if step is not None:
+                step.fail(self._failure(exc, local))
+            raise
         reasons = [f"{m.name}: {m.result.stop_reason}" for m in members if m.result.stop_reason]
         return TeamResult(
             tick,
@@ -193,7 +325,98 @@ class TeamLoop:
             "; ".join(reasons) or None,
             {m.name: m.result for m in members},  # type: ignore[misc]
             world.robot_contacts,
+            remote,
         )
+
+    # -- several processes --------------------------------------------------------------
+    def _swap_commands(
+        self, step: lockstep.Lockstep, sides: list[_Side], commands: list[Any], tick: int
+    ) -> None:
+        """Every process's commands of this tick, and a check that the worlds agree (the
+        robots' poses, as each process's copy has them after the last step)."""
+        poses = [r._pose for r in self.world.robots]
+        mine = [
+            (i, None if c is None else (c.v_m_s, c.omega_rad_s))
+            for i, c in enumerate(commands)
+            if sides[i].local
+        ]
+        for raw in step.exchange(pickle.dumps((poses, mine), protocol=pickle.HIGHEST_PROTOCOL)):
+            theirs, given = pickle.loads(raw)
+            if theirs != poses:
+                raise lockstep.LockstepError(
+                    f"the processes' worlds went apart at tick {tick}: {theirs} != {poses}"
+                )
+            for i, c in given:
+                if not sides[i].local:
+                    commands[i] = None if c is None else Command(*c)
+
+    def _swap_ends(
+        self, step: lockstep.Lockstep, sides: list[_Side], ends: dict[int, bool], first: LoopState
+    ) -> bool:
+        """Every robot's exports of this tick, what its owner decided about its end (its
+        result, once, and whether it stands still now), its events; and whether the run
+        is interrupted (as the first process, which hears Ctrl-C, says)."""
+        mine = []
+        for i, side in enumerate(sides):
+            if side.local:
+                m = side.member
+                result = None
+                if m.result is not None and not side.result_sent:  # once, when it is decided
+                    result, side.result_sent = m.result, True
+                mine.append((i, dict(m.exported), result, ends[i], side.take_events()))
+        out = step.exchange(
+            pickle.dumps((first.interrupted, mine), protocol=pickle.HIGHEST_PROTOCOL)
+        )
+        interrupted = False
+        for k, raw in enumerate(out):
+            flag, given = pickle.loads(raw)
+            if k == 0:
+                interrupted = flag
+            for i, exported, result, end, events in given:
+                side = sides[i]
+                if side.local:
+                    continue
+                m = side.member
+                m.exported = exported
+                if result is not None:
+                    m.result = result
+                ends[i] = end
+                if step.index == 0:  # the first process tells the listener
+                    for event in events:
+                        side.tell(event)
+        if interrupted and step.index != 0:
+            first.interrupted = True  # this process's copy of the flag: as the first's
+        return interrupted
+
+    def _swap_reports(
+        self, step: lockstep.Lockstep, local: list[bool], remote: dict[str, dict | None]
+    ) -> None:
+        """At the end: every robot's result, and what run.json says of it (``describe``,
+        by the process that ran it), into ``remote`` for the robots of the others."""
+        mine = {}
+        for m, own in zip(self.members, local, strict=True):
+            if own:
+                mine[m.name] = (m.result, self.describe(m) if self.describe else None)
+        by_name = {m.name: m for m in self.members}
+        for raw in step.exchange(pickle.dumps(mine, protocol=pickle.HIGHEST_PROTOCOL)):
+            for name, (result, report) in pickle.loads(raw).items():
+                if name in remote:
+                    by_name[name].result = result
+                    remote[name] = report
+
+    def _failure(self, exc: BaseException, local: list[bool]) -> str:
+        names = ", ".join(m.name for m, own in zip(self.members, local, strict=True) if own)
+        return f"the process of {names} failed: {type(exc).__name__}: {exc}"
+
+    # -- ends --------------------------------------------------------------------------
+    def _end(self, m: Member, st: LoopState, tick: int, time_s: float, stop_all: bool) -> bool:
+        """Whether robot ``m`` stands still from now on; its result once it is done."""
+        if m.finished or not (st.stop_reason is not None or stop_all):
+            return False
+        if m.result is None:  # done: when, and why
+            done = RunStatus.INTERRUPTED if st.interrupted else RunStatus.STOPPED
+            m.result = LoopResult(tick, time_s, done, st.stop_reason, {})
+        return stop_all or self._clear(m, st, tick)
 
     def _clear(self, m: Member, st: LoopState, tick: int) -> bool:
         """A robot that is done may stand still once it is out of the others' way (its
@@ -209,11 +432,14 @@ class TeamLoop:
         m.finished = True
         m.exported = dict.fromkeys(m.exported, 0.0)
 
-    def _finish(self, raising: bool) -> None:
-        """Every robot's hooks, recorder and event log finished, each even if another
-        failed; the first error raised after all (if ``raising``)."""
+    def _finish(self, raising: bool, local: list[bool] | None = None) -> None:
+        """Every robot's hooks, recorder and event log finished (of the robots this
+        process runs), each even if another failed; the first error raised after all
+        (if ``raising``)."""
         first: BaseException | None = None
-        for m in self.members:
+        for k, m in enumerate(self.members):
+            if local is not None and not local[k]:
+                continue
             m.loop.state.finishing = True
             try:
                 m.loop._finish(raising=True)
@@ -223,6 +449,29 @@ class TeamLoop:
             raise first
 
 
+def _alive(pid: int) -> bool:
+    """Whether the child ``pid`` still runs (not exited, not killed)."""
+    try:
+        done, _ = os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        return False
+    if done:
+        _REAPED.add(pid)
+    return done == 0
+
+
+_REAPED: set[int] = set()
+
+
+def _reap(pid: int) -> None:
+    """Wait for the child ``pid`` to end (it finishes its robots' files first)."""
+    if pid in _REAPED:
+        _REAPED.discard(pid)
+        return
+    with contextlib.suppress(ChildProcessError):
+        os.waitpid(pid, 0)
+
+
 class _Side:
     """One robot's parts of a tick, looked up once per run (the loop calls them at 40 Hz),
     and what it sent and received over the link this tick (its recorded team columns)."""
@@ -230,6 +479,10 @@ class _Side:
     __slots__ = (
         "member",
         "state",
+        "local",
+        "result_sent",
+        "_events",
+        "_listener",
         "sense",
         "step",
         "truth",
@@ -245,8 +498,12 @@ class _Side:
         "_odometry",
     )
 
-    def __init__(self, m: Member, robot: Any, link: TeamLink | None) -> None:
+    def __init__(self, m: Member, robot: Any, link: TeamLink | None, local: bool = True) -> None:
         loop, team = m.loop, m.team
+        self.local = local  # run by this process (else another one's, see TeamLoop)
+        self.result_sent = False  # told the other processes the robot's result
+        self._events: list[dict] | None = None  # held for the first process, if forwarded
+        self._listener = loop.state.on_event
         self.member, self.state, self._engine = m, loop.state, loop.engine
         self.sense, self.truth, self._odometry = robot.sense, robot.truth, robot.odometry
         self.step = loop.engine.step
@@ -266,6 +523,24 @@ class _Side:
             self.sent = tuple(m.exported.get(k, 0.0) for k in link.exports[m.name])
         self.view: Mapping[str, float] = {}
         self._record = loop.recorder.record if loop.recorder is not None else None
+
+    def forward(self, hold: bool) -> None:
+        """Hold the robot's events (the listener is in the first process) to be sent."""
+        if hold and self._listener is not None:
+            self._events = []
+            self.state.on_event = self._events.append
+
+    def take_events(self) -> list[dict]:
+        """The events held since the last call."""
+        if not self._events:
+            return []
+        out, self._events[:] = list(self._events), []
+        return out
+
+    def tell(self, event: dict) -> None:
+        """An event of this robot (run by another process) to its listener."""
+        if self._listener is not None:
+            self._listener(event)
 
     def read_link(self, tick: int) -> Mapping[str, float]:
         """What has reached the robot of the others' team variables by ``tick``."""

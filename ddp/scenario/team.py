@@ -117,7 +117,10 @@ class TeamParts:
         robots: dict[str, Any] = {}
         for parts in self.robots:
             name = parts.world.name  # type: ignore[attr-defined]
-            one = run_meta(parts, result.robots[name])
+            if name in result.remote:  # run by another process: as it described the robot
+                one = result.remote[name] or _unreported(result.robots[name])
+            else:
+                one = run_meta(parts, result.robots[name])
             robots[name] = {
                 **one["summary"],
                 **{k: v for k, v in one.items() if k not in ("summary", "scenario", "seed")},
@@ -139,6 +142,14 @@ class TeamParts:
                 "robots": robots,
             },
         }
+
+    def describe(self, member: Member) -> dict[str, Any]:
+        """What run.json says of one robot (its loop's summary, from its hooks): called
+        by the process that ran the robot (``TeamLoop.describe``)."""
+        from ddp.scenario.results import run_meta
+
+        parts = next(p for p in self.robots if p.world.name == member.name)  # type: ignore[attr-defined]
+        return run_meta(parts, member.result)  # type: ignore[arg-type]
 
     def _write(self, meta: dict[str, Any]) -> None:
         from ddp.scenario.results import write_json_atomic
@@ -172,6 +183,21 @@ class TeamParts:
         finally:
             self.world.close()
             self.release()
+
+
+def _unreported(result: Any) -> dict[str, Any]:
+    """run.json's lines of a robot whose process ended before it reported (a run cut by
+    a second Ctrl-C): what the team loop knows; its files say the rest."""
+    return {
+        "status": result.status,
+        "seconds": result.time_s,
+        "summary": {
+            "ticks": result.ticks,
+            "time_s": result.time_s,
+            "stop_reason": result.stop_reason,
+            "note": "run by another process, which ended before it reported",
+        },
+    }
 
 
 def build_team(
@@ -256,14 +282,16 @@ def build_team(
             members.append(member)
         for hook in hooks:
             robots[0].loop.add_hook(hook)
-        team_loop = TeamLoop(world, members, link)
+        team_loop = TeamLoop(world, members, link, processes=scenario.team.processes)
     except BaseException:
         world.close()
         raise
     warnings = list(scenario.warnings)
     if team is None:
         warnings.append(f"domain '{domain.name}' has no team variables: the robots do not talk")
-    return TeamParts(scenario, world, robots, team_loop, run_dir, seed, warnings)
+    parts = TeamParts(scenario, world, robots, team_loop, run_dir, seed, warnings)
+    team_loop.describe = parts.describe
+    return parts
 
 
 def _robot(

@@ -142,6 +142,9 @@ def run_case(case: Case) -> RunRecord:
             overwrite=True,
         )
         setup_s = time.perf_counter() - t0
+        team_loop = getattr(parts, "team_loop", None)
+        if team_loop is not None:  # a sweep's workers have the cores already: one each
+            team_loop.processes = 1
         try:
             deliberating = any(
                 p.deliberation is not None for p in getattr(parts, "robots", [parts])

@@ -1,0 +1,121 @@
+"""Processes that run in lockstep: each round, every process hands in a payload and gets
+everyone's (an all-to-all exchange over shared memory).
+
+The team loop runs its robots in several processes this way (``TeamLoop(processes=2)``):
+each process owns some robots and steps a copy of the same world, and twice a tick they
+swap what the others need (the commands before the physics step, the team variables
+after the hooks). A round costs about a microsecond when every process has a core of its
+own, where a pipe's round trip (waking the other process) costs tens of microseconds:
+a waiting process spins on the others' round counters. That needs stores to become
+visible in program order (x86-64's memory model), hence :func:`available`.
+
+Each process has a slot: its round counter (``-1``: it failed), a failure message, and
+two areas used in turn for its payloads, each with its length (a process may write round
+r + 1 while another still reads its round r; it cannot get to r + 2 before every other
+has handed in r + 1, i.e. read r). A process writes the payload, then its length, then
+the round; the others read them in the opposite order.
+"""
+
+from __future__ import annotations
+
+import mmap
+import os
+import platform
+import struct
+import time
+from collections.abc import Callable
+
+__all__ = ["Lockstep", "LockstepError", "available"]
+
+_INT = struct.Struct("<q")  # a slot's round (at 0), a payload's length (before it)
+_HEAD = 8
+_MESSAGE = 4096  # a failure's message, after the head
+_FAILED = -1
+_CHECK_EVERY = 1 << 16  # spins between checks that the others still live
+
+
+class LockstepError(RuntimeError):
+    """Another process of the lockstep failed or ended."""
+
+
+def available() -> bool:
+    """Whether this machine runs lockstep processes: x86-64 (stores seen in program
+    order), fork, and at least two CPUs for this process."""
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return (
+        platform.machine().lower() in ("x86_64", "amd64")
+        and hasattr(os, "fork")
+        and (cpus or 1) >= 2
+    )
+
+
+class Lockstep:
+    """The shared memory of ``n`` processes (made before they fork); ``index`` says which
+    one this is (set in each process after the fork)."""
+
+    def __init__(self, n: int, capacity: int = 1 << 20) -> None:
+        if n < 1:
+            raise ValueError("a lockstep needs at least one process")
+        self.n = n
+        self.capacity = capacity
+        self._slot = _HEAD + _MESSAGE + 2 * (capacity + 8)
+        self._mem = mmap.mmap(-1, n * self._slot)  # anonymous, shared with the children
+        self.index = 0
+        self._round = 0
+        self.alive: Callable[[int], bool] = lambda i: True  # set by the owner of the processes
+
+    def _base(self, i: int) -> int:
+        return i * self._slot
+
+    def exchange(self, payload: bytes) -> list[bytes]:
+        """Hand in this round's payload; everyone's, in process order."""
+        if len(payload) > self.capacity:
+            raise LockstepError(
+                f"a payload of {len(payload)} bytes (at most {self.capacity} a round)"
+            )
+        r = self._round = self._round + 1
+        mem, me = self._mem, self._base(self.index)
+        area = _HEAD + _MESSAGE + (r % 2) * (self.capacity + 8)  # its length, then itself
+        mem[me + area + 8 : me + area + 8 + len(payload)] = payload
+        _INT.pack_into(mem, me + area, len(payload))
+        _INT.pack_into(mem, me, r)  # the round last: the payload and its length are there
+        unpack = _INT.unpack_from
+        out: list[bytes] = []
+        for i in range(self.n):
+            if i == self.index:
+                out.append(payload)
+                continue
+            base = self._base(i)
+            spins = 0
+            while True:
+                (seen,) = unpack(mem, base)
+                if seen >= r:
+                    break
+                if seen == _FAILED:
+                    raise LockstepError(self._failure(i))
+                spins += 1
+                if spins % _CHECK_EVERY == 0:
+                    if not self.alive(i):
+                        raise LockstepError(f"process {i} of the lockstep ended")
+                    time.sleep(0)  # let a process without a core of its own go on
+            (length,) = unpack(mem, base + area)
+            out.append(bytes(mem[base + area + 8 : base + area + 8 + length]))
+        return out
+
+    def fail(self, message: str) -> None:
+        """Tell the others this process failed (they raise :class:`LockstepError` with
+        ``message`` at their next round, or at once if they wait for this one)."""
+        text = message.encode("utf-8", "replace")[: _MESSAGE - 8]
+        me = self._base(self.index)
+        _INT.pack_into(self._mem, me + _HEAD, len(text))
+        self._mem[me + _HEAD + 8 : me + _HEAD + 8 + len(text)] = text
+        _INT.pack_into(self._mem, me, _FAILED)
+
+    def _failure(self, i: int) -> str:
+        base = self._base(i) + _HEAD
+        (length,) = _INT.unpack_from(self._mem, base)
+        text = bytes(self._mem[base + 8 : base + 8 + length])
+        return text.decode("utf-8", "replace") or f"process {i} of the lockstep failed"
+
+    def close(self) -> None:
+        self._mem.close()

@@ -1,0 +1,161 @@
+"""A team run in several processes (``[team] processes``) is the run in one process, bit
+for bit; a failure in either process, an interrupt and a world that goes apart end it
+cleanly, with every robot's files."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from ddp.runtime import lockstep
+from ddp.runtime.lockstep import LockstepError
+from ddp.runtime.loop import RunStatus
+from ddp.scenario import prepare
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "two_robots"
+WALL_CLOCK = ("plan_seconds", "seconds")  # keys that time the machine (a plan's), not the run
+
+
+def _strip(value):
+    if isinstance(value, dict):
+        return {k: _strip(v) for k, v in value.items() if k not in WALL_CLOCK}
+    if isinstance(value, list):
+        return [_strip(v) for v in value]
+    return value
+
+
+def digest(run_dir: Path) -> dict[str, str]:
+    """Every file of a run that says what happened (tables by content, logs by bytes)."""
+    out = {}
+    for path in sorted(run_dir.iterdir()):
+        if path.suffix == ".parquet":
+            data = repr(pq.read_table(path).to_pydict()).encode()
+        elif path.name.startswith("plan-"):  # a plan's line says how long it took
+            lines = [_strip(json.loads(line)) for line in path.read_text().splitlines()]
+            data = json.dumps(lines, sort_keys=True).encode()
+        elif path.suffix in (".jsonl", ".pddl"):
+            data = path.read_bytes()
+        elif path.name == "run.json":  # its "seconds" is simulated: kept
+            meta = json.loads(path.read_text())
+            data = json.dumps({**_strip(meta), "seconds": meta["seconds"]}).encode()
+        else:
+            continue
+        out[path.name] = hashlib.sha256(data).hexdigest()
+    return out
+
+
+def run(tmp_path: Path, processes: int, seconds: float, seed: int = 0, **kwargs):
+    events: list[dict] = []
+    parts = prepare(
+        EXAMPLE, seed=seed, out=tmp_path / f"run-{processes}", on_event=events.append, **kwargs
+    )
+    parts.team_loop.processes = processes
+    try:
+        result, meta = parts.run(seconds)
+    finally:
+        parts.release()
+    return parts, result, events
+
+
+def test_the_machine_runs_processes():
+    assert lockstep.available()  # else the tests below run in one process only
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_two_processes_run_the_one_process_run(tmp_path, seed):
+    one, r1, events1 = run(tmp_path, 1, 80.0, seed)
+    two, r2, events2 = run(tmp_path, 2, 80.0, seed)
+    assert r2.remote.keys() == {"r2"} and r1.remote == {}
+    assert digest(two.run_dir) == digest(one.run_dir)
+    assert {"activations-r2.parquet", "truth-r2.parquet", "facts-r2.jsonl"} <= set(
+        p.name for p in two.run_dir.iterdir()
+    )
+    # r2's events reach the listener of the first process, in the order of the run
+    assert [_strip(e) for e in events2 if e["robot"] == "r2"] == [
+        _strip(e) for e in events1 if e["robot"] == "r2"
+    ]
+    assert any(e["robot"] == "r2" for e in events2)
+    assert r2.robots == r1.robots and r2.ticks == r1.ticks
+
+
+class Boom:
+    """A hook that fails at a tick."""
+
+    def __init__(self, tick: int) -> None:
+        self.tick = tick
+
+    def on_tick(self, tick, time_s, state):
+        if tick == self.tick:
+            raise ValueError(f"boom at tick {tick}")
+
+
+@pytest.mark.parametrize("robot", [0, 1], ids=["in-the-first-process", "in-the-other"])
+def test_a_failure_in_either_process_ends_the_run_with_every_robots_files(tmp_path, robot):
+    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
+    parts.team_loop.processes = 2
+    parts.robots[robot].loop.add_hook(Boom(200))
+    try:
+        with pytest.raises((ValueError, LockstepError), match="boom at tick 200"):
+            parts.run(30.0)
+    finally:
+        parts.release()
+    meta = json.loads((parts.run_dir / "run.json").read_text())
+    assert meta["status"] == "failed" and "boom at tick 200" in meta["summary"]["stop_reason"]
+    for name in ("r1", "r2"):  # both robots' records kept, up to the failure
+        rows = pq.read_table(parts.run_dir / f"truth-{name}.parquet").num_rows
+        assert 190 <= rows <= 201
+
+
+class Interrupt:
+    """Ctrl-C at a tick, as the first process's signal handler would set it."""
+
+    def __init__(self, tick: int) -> None:
+        self.tick = tick
+
+    def on_tick(self, tick, time_s, state):
+        if tick == self.tick:
+            state.interrupted = True
+            state.stop_reason = state.stop_reason or "interrupted"
+
+
+def test_an_interrupt_ends_every_process_and_keeps_the_records(tmp_path):
+    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
+    parts.team_loop.processes = 2
+    parts.robots[0].loop.add_hook(Interrupt(120))
+    try:
+        result, meta = parts.run(60.0)
+    finally:
+        parts.release()
+    assert result.status == RunStatus.INTERRUPTED
+    assert result.robots["r2"].status == RunStatus.INTERRUPTED
+    assert meta["summary"]["robots"]["r2"]["stop_reason"] == "interrupted"
+    rows = [pq.read_table(parts.run_dir / f"truth-{r}.parquet").num_rows for r in ("r1", "r2")]
+    assert rows[0] == rows[1] and 120 <= rows[0] <= 123
+
+
+class Kidnap:
+    """Moves the other robot's body in this process's copy of the world only."""
+
+    def __init__(self, tick: int, world) -> None:
+        self.tick, self.world = tick, world
+
+    def on_tick(self, tick, time_s, state):
+        if tick == self.tick:
+            other = self.world.robots[1]
+            x, y, a = other._pose
+            other.place(x + 0.5, y, a)
+
+
+def test_worlds_that_go_apart_are_an_error_naming_the_tick(tmp_path):
+    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
+    parts.team_loop.processes = 2
+    parts.robots[0].loop.add_hook(Kidnap(80, parts.world))
+    try:
+        with pytest.raises(LockstepError, match="worlds went apart at tick 81"):
+            parts.run(20.0)
+    finally:
+        parts.release()
