@@ -53,10 +53,12 @@ class Lockstep:
     """The shared memory of ``n`` processes (made before they fork); ``index`` says which
     one this is (set in each process after the fork)."""
 
-    def __init__(self, n: int, capacity: int = 1 << 20) -> None:
+    def __init__(self, n: int, capacity: int = 1 << 20, names: list[str] | None = None) -> None:
+        """``names``: what each process is, for the errors (``"the process of r2"``)."""
         if n < 1:
             raise ValueError("a lockstep needs at least one process")
         self.n = n
+        self.names = names or [f"process {i} of the lockstep" for i in range(n)]
         self.capacity = capacity
         self._slot = _HEAD + _MESSAGE + 2 * (capacity + 8)
         self._mem = mmap.mmap(-1, n * self._slot)  # anonymous, shared with the children
@@ -96,7 +98,7 @@ class Lockstep:
                 spins += 1
                 if spins % _CHECK_EVERY == 0:
                     if not self.alive(i):
-                        raise LockstepError(f"process {i} of the lockstep ended")
+                        raise LockstepError(f"{self.names[i]} ended")
                     time.sleep(0)  # let a process without a core of its own go on
             (length,) = unpack(mem, base + area)
             out.append(bytes(mem[base + area + 8 : base + area + 8 + length]))
@@ -115,7 +117,7 @@ class Lockstep:
         base = self._base(i) + _HEAD
         (length,) = _INT.unpack_from(self._mem, base)
         text = bytes(self._mem[base + 8 : base + 8 + length])
-        return text.decode("utf-8", "replace") or f"process {i} of the lockstep failed"
+        return text.decode("utf-8", "replace") or f"{self.names[i]} failed"
 
     def close(self) -> None:
         self._mem.close()

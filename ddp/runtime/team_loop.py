@@ -150,8 +150,13 @@ class TeamLoop:
     ) -> TeamResult:
         """Fork ``n - 1`` processes, each running its robots (robot k in process k mod n),
         this one the others; wait for them."""
-        step = lockstep.Lockstep(n)
         owner = [k % n for k in range(len(self.members))]
+        names = [
+            "the process of "
+            + ", ".join(m.name for k, m in enumerate(self.members) if owner[k] == i)
+            for i in range(n)
+        ]
+        step = lockstep.Lockstep(n, names=names)
         sys.stdout.flush()
         sys.stderr.flush()
         pids: list[int] = []

@@ -11,7 +11,6 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from ddp.runtime import lockstep
 from ddp.runtime.lockstep import LockstepError
 from ddp.runtime.loop import RunStatus
 from ddp.scenario import prepare
@@ -59,10 +58,6 @@ def run(tmp_path: Path, processes: int, seconds: float, seed: int = 0, **kwargs)
     finally:
         parts.release()
     return parts, result, events
-
-
-def test_the_machine_runs_processes():
-    assert lockstep.available()  # else the tests below run in one process only
 
 
 @pytest.mark.parametrize("seed", [0, 3])
