@@ -20,9 +20,11 @@ same, bit for bit.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import pickle
 import signal
+import struct
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -157,6 +159,7 @@ class TeamLoop:
             for i in range(n)
         ]
         step = lockstep.Lockstep(n, names=names)
+        self._owner = owner
         sys.stdout.flush()
         sys.stderr.flush()
         pids: list[int] = []
@@ -220,6 +223,7 @@ class TeamLoop:
             ]
             own = [side for side in sides if side.local]
             if step is not None:
+                self._wire = _Wire.of(self._owner, sides, self.link)
                 for side in own:  # events go to the first process's listener, in turn
                     side.forward(step.index != 0)
             for side in sides:
@@ -338,57 +342,78 @@ class TeamLoop:
         self, step: lockstep.Lockstep, sides: list[_Side], commands: list[Any], tick: int
     ) -> None:
         """Every process's commands of this tick, and a check that the worlds agree (the
-        robots' poses, as each process's copy has them after the last step)."""
-        poses = [r._pose for r in self.world.robots]
-        mine = [
-            (i, None if c is None else (c.v_m_s, c.omega_rad_s))
-            for i, c in enumerate(commands)
-            if sides[i].local
-        ]
-        for raw in step.exchange(pickle.dumps((poses, mine), protocol=pickle.HIGHEST_PROTOCOL)):
-            theirs, given = pickle.loads(raw)
-            if theirs != poses:
+        robots' poses, as each process's copy has them after the last step). Packed as
+        doubles: the poses of every robot, then (given, v, omega) per robot of the sender."""
+        wire = self._wire
+        poses = [v for r in self.world.robots for v in r._pose]
+        mine = []
+        for i in wire.own[step.index]:
+            c = commands[i]
+            mine += (0.0, 0.0, 0.0) if c is None else (1.0, c.v_m_s, c.omega_rad_s)
+        out = step.exchange(wire.commands[step.index].pack(*poses, *mine))
+        n = len(poses)
+        for k, raw in enumerate(out):
+            if k == step.index:
+                continue
+            values = wire.commands[k].unpack(raw)
+            if list(values[:n]) != poses:
                 raise lockstep.LockstepError(
-                    f"the processes' worlds went apart at tick {tick}: {theirs} != {poses}"
+                    f"the processes' worlds went apart at tick {tick}: the robots' poses "
+                    f"{values[:n]} (process {k}) != {tuple(poses)}"
                 )
-            for i, c in given:
-                if not sides[i].local:
-                    commands[i] = None if c is None else Command(*c)
+            for j, i in enumerate(wire.own[k]):
+                given, v, w = values[n + 3 * j : n + 3 * j + 3]
+                commands[i] = Command(v, w) if given else None
 
     def _swap_ends(
         self, step: lockstep.Lockstep, sides: list[_Side], ends: dict[int, bool], first: LoopState
     ) -> bool:
-        """Every robot's exports of this tick, what its owner decided about its end (its
-        result, once, and whether it stands still now), its events; and whether the run
-        is interrupted (as the first process, which hears Ctrl-C, says)."""
-        mine = []
-        for i, side in enumerate(sides):
-            if side.local:
-                m = side.member
-                result = None
-                if m.result is not None and not side.result_sent:  # once, when it is decided
-                    result, side.result_sent = m.result, True
-                mine.append((i, dict(m.exported), result, ends[i], side.take_events()))
-        out = step.exchange(
-            pickle.dumps((first.interrupted, mine), protocol=pickle.HIGHEST_PROTOCOL)
-        )
+        """Every robot's exports of this tick, what its owner decided about its end
+        (whether it stands still now, its result once), its events; and whether the run
+        is interrupted (as the first process, which hears Ctrl-C, says). Packed as
+        doubles (the flag, then per robot of the sender: its end, its exports in the
+        link's order), then what is rare (results, events) pickled, if any."""
+        wire = self._wire
+        fixed = [1.0 if first.interrupted else 0.0]
+        rare = {}
+        for i in wire.own[step.index]:
+            side = sides[i]
+            m = side.member
+            fixed.append(1.0 if ends[i] else 0.0)
+            fixed += [m.exported.get(k, math.nan) for k in wire.exports[i]]
+            result = None
+            if m.result is not None and not side.result_sent:  # once, when it is decided
+                result, side.result_sent = m.result, True
+            events = side.take_events()
+            if result is not None or events:
+                rare[i] = (result, events)
+        packed = wire.ends[step.index].pack(*fixed)
+        if rare:
+            packed += pickle.dumps(rare, protocol=pickle.HIGHEST_PROTOCOL)
+        out = step.exchange(packed)
         interrupted = False
         for k, raw in enumerate(out):
-            flag, given = pickle.loads(raw)
+            layout = wire.ends[k]
+            values = layout.unpack_from(raw)
             if k == 0:
-                interrupted = flag
-            for i, exported, result, end, events in given:
-                side = sides[i]
-                if side.local:
-                    continue
-                m = side.member
-                m.exported = exported
-                if result is not None:
-                    m.result = result
-                ends[i] = end
-                if step.index == 0:  # the first process tells the listener
-                    for event in events:
-                        side.tell(event)
+                interrupted = values[0] != 0.0
+            if k == step.index:
+                continue
+            at = 1
+            for i in wire.own[k]:
+                names = wire.exports[i]
+                ends[i] = values[at] != 0.0
+                m = sides[i].member
+                if names:
+                    m.exported = dict(zip(names, values[at + 1 : at + 1 + len(names)], strict=True))
+                at += 1 + len(names)
+            if len(raw) > layout.size:
+                for i, (result, events) in pickle.loads(raw[layout.size :]).items():
+                    if result is not None:
+                        sides[i].member.result = result
+                    if step.index == 0:  # the first process tells the listener
+                        for event in events:
+                            sides[i].tell(event)
         if interrupted and step.index != 0:
             first.interrupted = True  # this process's copy of the flag: as the first's
         return interrupted
@@ -452,6 +477,34 @@ class TeamLoop:
                 first = first or exc
         if first is not None and raising:
             raise first
+
+
+@dataclass(frozen=True)
+class _Wire:
+    """How the processes pack a tick's swaps: which robots each process runs, each
+    robot's exported names (in the link's order), the packing of each process's
+    commands and ends."""
+
+    own: list[list[int]]
+    exports: list[tuple[str, ...]]
+    commands: list[struct.Struct]
+    ends: list[struct.Struct]
+
+    @classmethod
+    def of(cls, owner: list[int], sides: list[_Side], link: TeamLink | None) -> _Wire:
+        n = max(owner) + 1
+        own = [[i for i, o in enumerate(owner) if o == k] for k in range(n)]
+        exports = [
+            tuple(link.exports[s.member.name]) if link is not None and s.publish else ()
+            for s in sides
+        ]
+        poses = 3 * len(sides)
+        return cls(
+            own,
+            exports,
+            [struct.Struct(f"<{poses + 3 * len(own[k])}d") for k in range(n)],
+            [struct.Struct(f"<{1 + sum(1 + len(exports[i]) for i in own[k])}d") for k in range(n)],
+        )
 
 
 def _alive(pid: int) -> bool:
