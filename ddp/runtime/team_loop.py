@@ -26,6 +26,7 @@ import pickle
 import signal
 import struct
 import sys
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -164,7 +165,11 @@ class TeamLoop:
         sys.stderr.flush()
         pids: list[int] = []
         for index in range(1, n):
-            pid = os.fork()
+            with warnings.catch_warnings():
+                # Python 3.12+ warns of fork() in a process with threads (e.g. a progress
+                # bar's refresh): the child runs only its robots' loops, none of theirs
+                warnings.filterwarnings("ignore", message=".*fork.*", category=DeprecationWarning)
+                pid = os.fork()
             if pid == 0:  # pragma: no cover - the child's coverage is not collected
                 self._child(step, index, owner, seconds, first)
             pids.append(pid)
