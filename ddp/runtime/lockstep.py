@@ -6,8 +6,11 @@ each process owns some robots and steps a copy of the same world, and twice a ti
 swap what the others need (the commands before the physics step, the team variables
 after the hooks). A round costs about a microsecond when every process has a core of its
 own, where a pipe's round trip (waking the other process) costs tens of microseconds:
-a waiting process spins on the others' round counters. That needs stores to become
-visible in program order (x86-64's memory model), hence :func:`available`.
+a waiting process spins on the others' round counters, and after some tens of
+microseconds gives its core away between looks (the one it waits for may have none: the
+machine is busy). That needs
+stores to become visible in program order (x86-64's memory model), hence
+:func:`available`.
 
 Each process has a slot: its round counter (``-1``: it failed), a failure message, and
 two areas used in turn for its payloads, each with its length (a process may write round
@@ -31,7 +34,7 @@ _INT = struct.Struct("<q")  # a slot's round (at 0), a payload's length (before 
 _HEAD = 8
 _MESSAGE = 4096  # a failure's message, after the head
 _FAILED = -1
-_CHECK_EVERY = 1 << 16  # spins between checks that the others still live
+_LOOK_S = 0.05  # a long wait checks this often that the process it waits for lives
 
 
 class LockstepError(RuntimeError):
@@ -52,6 +55,8 @@ def available() -> bool:
 class Lockstep:
     """The shared memory of ``n`` processes (made before they fork); ``index`` says which
     one this is (set in each process after the fork)."""
+
+    SPIN_S = 50e-6  # a wait spins this long before it gives the core away between looks
 
     def __init__(self, n: int, capacity: int = 1 << 20, names: list[str] | None = None) -> None:
         """``names``: what each process is, for the errors (``"the process of r2"``)."""
@@ -88,21 +93,38 @@ class Lockstep:
                 out.append(payload)
                 continue
             base = self._base(i)
-            spins = 0
-            while True:
-                (seen,) = unpack(mem, base)
-                if seen >= r:
-                    break
-                if seen == _FAILED:
-                    raise LockstepError(self._failure(i))
-                spins += 1
-                if spins % _CHECK_EVERY == 0:
-                    if not self.alive(i):
-                        raise LockstepError(f"{self.names[i]} ended")
-                    time.sleep(0)  # let a process without a core of its own go on
+            (seen,) = unpack(mem, base)
+            if seen < r:
+                self._wait(i, r)
             (length,) = unpack(mem, base + area)
             out.append(bytes(mem[base + area + 8 : base + area + 8 + length]))
         return out
+
+    def _wait(self, i: int, r: int) -> None:
+        """Until process ``i`` has handed in round ``r``: spinning for ``SPIN_S`` (it is
+        about to, as a rule), then giving the core away between looks (``sched_yield``:
+        the machine may be busy with other work, and the process waited for without a
+        core), checking now and then that it lives."""
+        mem, base, unpack = self._mem, self._base(i), _INT.unpack_from
+        clock = time.perf_counter
+        start = clock()
+        spins = 0
+        give = os.sched_yield
+        while True:
+            (seen,) = unpack(mem, base)
+            if seen >= r:
+                return
+            if seen == _FAILED:
+                raise LockstepError(self._failure(i))
+            spins += 1
+            if spins % 64 == 0:
+                waited = clock() - start
+                if waited > self.SPIN_S:
+                    give()
+                    if waited > _LOOK_S:
+                        if not self.alive(i):
+                            raise LockstepError(f"{self.names[i]} ended")
+                        start = clock() - self.SPIN_S
 
     def fail(self, message: str) -> None:
         """Tell the others this process failed (they raise :class:`LockstepError` with
