@@ -48,6 +48,7 @@ def available() -> bool:
     return (
         platform.machine().lower() in ("x86_64", "amd64")
         and hasattr(os, "fork")
+        and hasattr(os, "sched_yield")
         and (cpus or 1) >= 2
     )
 
