@@ -23,12 +23,13 @@ from __future__ import annotations
 
 import mmap
 import os
+import pickle
 import platform
 import struct
 import time
 from collections.abc import Callable
 
-__all__ = ["Lockstep", "LockstepError", "available"]
+__all__ = ["Lockstep", "LockstepError", "available", "cpus"]
 
 _INT = struct.Struct("<q")  # a slot's round (at 0), a payload's length (before it)
 _HEAD = 8
@@ -41,15 +42,34 @@ class LockstepError(RuntimeError):
     """Another process of the lockstep failed or ended."""
 
 
+def _raised(text: str, blob: bytes) -> BaseException:
+    """What a failed process said: its exception itself if it crossed (an OSError stays
+    one, a KeyboardInterrupt one, with a note of where), else a LockstepError."""
+    try:
+        exc = pickle.loads(blob) if blob else None
+    except Exception:  # noqa: BLE001 - an exception that does not unpickle: the text says it
+        exc = None
+    if not isinstance(exc, BaseException):
+        return LockstepError(text)
+    exc.add_note(text)
+    return exc
+
+
+def cpus() -> int:
+    """The CPUs this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
+
+
 def available() -> bool:
     """Whether this machine runs lockstep processes: x86-64 (stores seen in program
     order), fork, and at least two CPUs for this process."""
-    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     return (
         platform.machine().lower() in ("x86_64", "amd64")
         and hasattr(os, "fork")
         and hasattr(os, "sched_yield")
-        and (cpus or 1) >= 2
+        and cpus() >= 2
     )
 
 
@@ -105,7 +125,7 @@ class Lockstep:
         """Until process ``i`` has handed in round ``r``: spinning for ``SPIN_S`` (it is
         about to, as a rule), then giving the core away between looks (``sched_yield``:
         the machine may be busy with other work, and the process waited for without a
-        core), checking now and then that it lives."""
+        core), checking now and then that it lives and that no process failed."""
         mem, base, unpack = self._mem, self._base(i), _INT.unpack_from
         clock = time.perf_counter
         start = clock()
@@ -116,31 +136,55 @@ class Lockstep:
             if seen >= r:
                 return
             if seen == _FAILED:
-                raise LockstepError(self._failure(i))
+                raise self._failure(i)
             spins += 1
             if spins % 64 == 0:
                 waited = clock() - start
                 if waited > self.SPIN_S:
                     give()
                     if waited > _LOOK_S:
-                        if not self.alive(i):
-                            raise LockstepError(f"{self.names[i]} ended")
+                        self._check(i)
                         start = clock() - self.SPIN_S
 
-    def fail(self, message: str) -> None:
-        """Tell the others this process failed (they raise :class:`LockstepError` with
-        ``message`` at their next round, or at once if they wait for this one)."""
-        text = message.encode("utf-8", "replace")[: _MESSAGE - 8]
-        me = self._base(self.index)
-        _INT.pack_into(self._mem, me + _HEAD, len(text))
-        self._mem[me + _HEAD + 8 : me + _HEAD + 8 + len(text)] = text
-        _INT.pack_into(self._mem, me, _FAILED)
+    def _check(self, i: int) -> None:
+        """A long wait for process ``i``: any process that failed (one may wait for
+        another that died without a word, and the one that saw it said so), or ``i``
+        ended."""
+        for k in range(self.n):
+            if k != self.index and _INT.unpack_from(self._mem, self._base(k))[0] == _FAILED:
+                raise self._failure(k)
+        if not self.alive(i):
+            raise LockstepError(f"{self.names[i]} ended")
 
-    def _failure(self, i: int) -> str:
+    def fail(self, message: str, exc: BaseException | None = None) -> None:
+        """Tell the others this process failed: they raise ``exc`` (if it pickles, with
+        ``message`` as a note) or a :class:`LockstepError` with ``message``, at their next
+        round, or at once if they wait for this one."""
+        text = message.encode("utf-8", "replace")[: _MESSAGE // 4]
+        blob = b""
+        if exc is not None:
+            try:
+                blob = pickle.dumps(exc, protocol=pickle.HIGHEST_PROTOCOL)
+            except Exception:  # noqa: BLE001 - an exception that does not pickle: the text
+                blob = b""
+            if len(blob) > _MESSAGE - 16 - len(text):
+                blob = b""
+        me = self._base(self.index) + _HEAD
+        mem = self._mem
+        _INT.pack_into(mem, me, len(text))
+        mem[me + 8 : me + 8 + len(text)] = text
+        _INT.pack_into(mem, me + 8 + len(text), len(blob))
+        mem[me + 16 + len(text) : me + 16 + len(text) + len(blob)] = blob
+        _INT.pack_into(mem, self._base(self.index), _FAILED)
+
+    def _failure(self, i: int) -> BaseException:
         base = self._base(i) + _HEAD
-        (length,) = _INT.unpack_from(self._mem, base)
-        text = bytes(self._mem[base + 8 : base + 8 + length])
-        return text.decode("utf-8", "replace") or f"{self.names[i]} failed"
+        mem = self._mem
+        (length,) = _INT.unpack_from(mem, base)
+        text = bytes(mem[base + 8 : base + 8 + length]).decode("utf-8", "replace")
+        (size,) = _INT.unpack_from(mem, base + 8 + length)
+        blob = bytes(mem[base + 16 + length : base + 16 + length + size])
+        return _raised(text or f"{self.names[i]} failed", blob)
 
     def close(self) -> None:
         self._mem.close()

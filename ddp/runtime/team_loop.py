@@ -101,9 +101,11 @@ class TeamLoop:
     one): each process steps its own copy of the world with every robot's command and
     runs the loops of its robots alone; twice a tick they swap the commands and the team
     variables (:class:`ddp.runtime.lockstep.Lockstep`). The run is the same, bit for bit,
-    as in one process; the robots' poses are compared every tick to make sure. Each
-    process writes its robots' files; ``describe`` (if set) gives what run.json says of
-    a robot, computed by the process that ran it.
+    as in one process (but for an interrupt, which the other processes hear from the
+    first at the next swap: a tick later); the robots' poses are compared every tick to
+    make sure. Each process writes its robots' files; ``describe`` (if set) gives what
+    run.json says of a robot, computed by the process that ran it. At most as many
+    processes as CPUs.
     """
 
     MAX_CLEAR_S = 20.0  # a robot done stands still after this long, out of the way or not
@@ -135,7 +137,7 @@ class TeamLoop:
         first = self.members[0].loop.state
         with graceful_interrupts(first):
             try:
-                n = min(self.processes, len(self.members))
+                n = min(self.processes, len(self.members), lockstep.cpus())
                 if n > 1 and lockstep.available():
                     return self._run_in_processes(n, seconds, progress, first)
                 local = [True] * len(self.members)
@@ -164,16 +166,25 @@ class TeamLoop:
         sys.stdout.flush()
         sys.stderr.flush()
         pids: list[int] = []
-        for index in range(1, n):
-            with warnings.catch_warnings():
-                # Python 3.12+ warns of fork() in a process with threads (e.g. a progress
-                # bar's refresh): the child runs only its robots' loops, none of theirs
-                warnings.filterwarnings("ignore", message=".*fork.*", category=DeprecationWarning)
-                pid = os.fork()
-            if pid == 0:  # pragma: no cover - the child's coverage is not collected
-                self._child(step, index, owner, seconds, first)
-            pids.append(pid)
         step.alive = lambda i: _alive(pids[i - 1])
+        try:
+            for index in range(1, n):
+                with warnings.catch_warnings():
+                    # Python 3.12+ warns of fork() in a process with threads (a progress
+                    # bar's refresh): the child runs its robots' loops, none of theirs
+                    warnings.filterwarnings(
+                        "ignore", message=".*fork.*", category=DeprecationWarning
+                    )
+                    pid = os.fork()
+                if pid == 0:  # pragma: no cover - the child's coverage is not collected
+                    self._child(step, index, owner, seconds, first)
+                pids.append(pid)
+        except BaseException as exc:  # a fork that failed: the children forked leave
+            step.fail(f"the team's processes could not start: {exc}", exc)
+            for pid in pids:
+                _reap(pid)
+            step.close()
+            raise
         try:
             return self._run(seconds, progress, first, [o == 0 for o in owner], step)
         finally:
@@ -193,8 +204,15 @@ class TeamLoop:
         clean-ups (they belong to the parent)."""
         code = 1
         try:
-            signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent hears Ctrl-C, and says
+            # the terminal's Ctrl-C reaches every process: the first process decides
+            # when the run ends (and says so), but a second Ctrl-C breaks a tick that
+            # hangs here as it does there; SIGTERM is the first process's to hear
+            signal.signal(signal.SIGINT, _second_interrupt(self.members, owner, index))
             signal.signal(signal.SIGTERM, signal.SIG_IGN)
+            # output of its own, on the same descriptors: a thread of the parent (a progress
+            # bar's) may have held the lock of sys.stdout's buffer when it forked
+            sys.stdout = open(1, "w", buffering=1, closefd=False)  # noqa: SIM115
+            sys.stderr = open(2, "w", buffering=1, closefd=False)  # noqa: SIM115
             parent = os.getppid()
             step.index = index
             step.alive = lambda i: os.getppid() == parent
@@ -298,38 +316,38 @@ class TeamLoop:
             status = RunStatus.INTERRUPTED
             first.interrupted = True
             if step is not None:  # the other processes finish their robots, and leave
-                step.fail("interrupted (Ctrl-C)")
+                step.fail("interrupted (Ctrl-C)", KeyboardInterrupt())
                 step = None
         except BaseException as exc:
             if step is not None:
-                step.fail(self._failure(exc, local))
+                step.fail(self._failure(exc, local), exc)
             self._finish(raising=False, local=local)
             raise
         time_s = tick * world.dt_s
-        for m, mine in zip(members, local, strict=True):
-            st = m.loop.state
-            if not mine:
-                if m.result is None:  # a robot of another process that did not report
-                    m.result = LoopResult(tick, time_s, RunStatus.INTERRUPTED, INTERRUPTED, {})
-                continue
-            if first.interrupted:
-                st.interrupted = True
-                st.stop_reason = st.stop_reason or INTERRUPTED
-            if m.result is None:
-                m.result = LoopResult(
-                    tick,
-                    time_s,
-                    RunStatus.INTERRUPTED if first.interrupted else RunStatus.COMPLETED,
-                    st.stop_reason,
-                    {},
-                )
         try:
+            for m, mine in zip(members, local, strict=True):
+                st = m.loop.state
+                if not mine:
+                    if m.result is None:  # a robot of another process that did not report
+                        m.result = LoopResult(tick, time_s, RunStatus.INTERRUPTED, INTERRUPTED, {})
+                    continue
+                if first.interrupted:
+                    st.interrupted = True
+                    st.stop_reason = st.stop_reason or INTERRUPTED
+                if m.result is None:
+                    m.result = LoopResult(
+                        tick,
+                        time_s,
+                        RunStatus.INTERRUPTED if first.interrupted else RunStatus.COMPLETED,
+                        st.stop_reason,
+                        {},
+                    )
             self._finish(raising=True, local=local)
             if step is not None:
-                self._swap_reports(step, local, remote)
+                self._swap_reports(step, sides, local, remote)
         except BaseException as exc:
             if step is not None:
-                step.fail(self._failure(exc, local))
+                step.fail(self._failure(exc, local), exc)
             raise
         reasons = [f"{m.name}: {m.result.stop_reason}" for m in members if m.result.stop_reason]
         return TeamResult(
@@ -424,20 +442,29 @@ class TeamLoop:
         return interrupted
 
     def _swap_reports(
-        self, step: lockstep.Lockstep, local: list[bool], remote: dict[str, dict | None]
+        self,
+        step: lockstep.Lockstep,
+        sides: list[_Side],
+        local: list[bool],
+        remote: dict[str, dict | None],
     ) -> None:
-        """At the end: every robot's result, and what run.json says of it (``describe``,
-        by the process that ran it), into ``remote`` for the robots of the others."""
+        """At the end: every robot's result, what run.json says of it (``describe``, by
+        the process that ran it) into ``remote`` for the robots of the others, and the
+        events of its finish (e.g. what the recognizer's end made certain)."""
         mine = {}
-        for m, own in zip(self.members, local, strict=True):
+        for k, (m, own) in enumerate(zip(self.members, local, strict=True)):
             if own:
-                mine[m.name] = (m.result, self.describe(m) if self.describe else None)
-        by_name = {m.name: m for m in self.members}
+                report = self.describe(m) if self.describe else None
+                mine[k] = (m.result, report, sides[k].take_events())
         for raw in step.exchange(pickle.dumps(mine, protocol=pickle.HIGHEST_PROTOCOL)):
-            for name, (result, report) in pickle.loads(raw).items():
-                if name in remote:
-                    by_name[name].result = result
-                    remote[name] = report
+            for k, (result, report, events) in pickle.loads(raw).items():
+                if local[k]:
+                    continue
+                self.members[k].result = result
+                remote[self.members[k].name] = report
+                if step.index == 0:
+                    for event in events:
+                        sides[k].tell(event)
 
     def _failure(self, exc: BaseException, local: list[bool]) -> str:
         names = ", ".join(m.name for m, own in zip(self.members, local, strict=True) if own)
@@ -510,6 +537,22 @@ class _Wire:
             [struct.Struct(f"<{poses + 3 * len(own[k])}d") for k in range(n)],
             [struct.Struct(f"<{1 + sum(1 + len(exports[i]) for i in own[k])}d") for k in range(n)],
         )
+
+
+def _second_interrupt(
+    members: list[Member], owner: list[int], index: int
+) -> Callable[[int, Any], None]:
+    """A forked process's SIGINT: the second breaks the tick (KeyboardInterrupt), unless
+    its robots are finishing (their records are being written)."""
+    heard = [0]
+    states = [m.loop.state for k, m in enumerate(members) if owner[k] == index]
+
+    def handler(signum: int, frame: Any) -> None:
+        heard[0] += 1
+        if heard[0] >= 2 and not any(st.finishing for st in states):
+            raise KeyboardInterrupt
+
+    return handler
 
 
 def _alive(pid: int) -> bool:

@@ -13,6 +13,7 @@ summary under ``summary.robots``.
 from __future__ import annotations
 
 import contextlib
+import json
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -86,6 +87,7 @@ class TeamParts:
             try:
                 self._write(self._started())
                 result = self.team_loop.run(secs, progress=progress)
+                self._take_on(result)
                 meta = self.meta(result)
                 self._write(meta)
                 return result, meta
@@ -118,7 +120,8 @@ class TeamParts:
         for parts in self.robots:
             name = parts.world.name  # type: ignore[attr-defined]
             if name in result.remote:  # run by another process: as it described the robot
-                one = result.remote[name] or _unreported(result.robots[name])
+                report = result.remote[name]
+                one = report["meta"] if report else self._unreported(parts, result.robots[name])
             else:
                 one = run_meta(parts, result.robots[name])
             robots[name] = {
@@ -144,12 +147,64 @@ class TeamParts:
         }
 
     def describe(self, member: Member) -> dict[str, Any]:
-        """What run.json says of one robot (its loop's summary, from its hooks): called
-        by the process that ran the robot (``TeamLoop.describe``)."""
+        """What run.json says of one robot (its loop's summary, from its hooks), and what
+        its pictures show (the recognizer's occurrences, the plan's events): called by
+        the process that ran the robot (``TeamLoop.describe``), taken on by this one's
+        copy of the robot (:meth:`_take_on`)."""
         from ddp.scenario.results import run_meta
 
-        parts = next(p for p in self.robots if p.world.name == member.name)  # type: ignore[attr-defined]
-        return run_meta(parts, member.result)  # type: ignore[arg-type]
+        parts = self._parts_of(member.name)
+        rec, deliberation = parts.recognition, parts.deliberation
+        return {
+            "meta": run_meta(parts, member.result),  # type: ignore[arg-type]
+            "occurrences": list(rec.occurrences) if rec is not None else [],
+            "plan_events": list(deliberation.plan_events) if deliberation is not None else [],
+        }
+
+    def _parts_of(self, name: str) -> Parts:
+        return next(p for p in self.robots if p.world.name == name)  # type: ignore[attr-defined]
+
+    def _take_on(self, result: TeamResult) -> None:
+        """The robots another process ran: their occurrences and plan events, as it
+        described them (for the pictures)."""
+        for name, report in result.remote.items():
+            parts = self._parts_of(name)
+            if report is None:
+                continue
+            if parts.recognition is not None:
+                parts.recognition.occurrences = report["occurrences"]
+            if parts.deliberation is not None:
+                parts.deliberation.plan_events = report["plan_events"]
+
+    def _unreported(self, parts: Parts, result: Any) -> dict[str, Any]:
+        """run.json's lines of a robot whose process ended before it reported (a run cut
+        by a second Ctrl-C): what the team loop knows, the final region by the world
+        (the same in every process) and what its facts file says it recognized."""
+        from ddp.beliefbase.records import BeliefEvent
+
+        facts = self.run_dir / robot_file("facts.jsonl", parts.world.name)  # type: ignore[attr-defined]
+        recognized: list[str] = []
+        with contextlib.suppress(OSError):
+            for line in facts.read_text().splitlines():
+                with contextlib.suppress(ValueError):
+                    event = json.loads(line)
+                    if isinstance(event, dict) and event.get("event") == BeliefEvent.RECOGNIZED:
+                        recognized.append(str(event.get("fact")))
+        return {
+            "status": result.status,
+            "seconds": result.time_s,
+            "summary": {
+                "ticks": result.ticks,
+                "time_s": result.time_s,
+                "stop_reason": result.stop_reason,
+                "recognized": recognized,
+                "final_region": parts.world.truth().region,
+                "warnings": [
+                    *parts.warnings,
+                    "run by another process, which ended before it reported",
+                ],
+            },
+        }
 
     def _write(self, meta: dict[str, Any]) -> None:
         from ddp.scenario.results import write_json_atomic
@@ -183,21 +238,6 @@ class TeamParts:
         finally:
             self.world.close()
             self.release()
-
-
-def _unreported(result: Any) -> dict[str, Any]:
-    """run.json's lines of a robot whose process ended before it reported (a run cut by
-    a second Ctrl-C): what the team loop knows; its files say the rest."""
-    return {
-        "status": result.status,
-        "seconds": result.time_s,
-        "summary": {
-            "ticks": result.ticks,
-            "time_s": result.time_s,
-            "stop_reason": result.stop_reason,
-            "note": "run by another process, which ended before it reported",
-        },
-    }
 
 
 def build_team(

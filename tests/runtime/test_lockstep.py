@@ -72,3 +72,34 @@ def test_a_payload_beyond_the_capacity_is_refused():
     assert step.exchange(b"12345678") == [b"12345678"]
     with pytest.raises(LockstepError, match="at most 8"):
         step.exchange(b"123456789")
+
+
+def test_a_process_waiting_for_one_that_died_hears_from_the_others():
+    # three processes: 2 dies without a word; 1 waits for 2 (it cannot see it die), the
+    # first sees it end and says it failed: 1 hears that and leaves
+    step = Lockstep(3)
+    step.SPIN_S = 0.0
+
+    def waits(s: Lockstep) -> None:
+        s.exchange(b"round one")  # 2 never hands it in
+
+    first = _fork(step, 1, waits)
+    second = _fork(step, 2, lambda s: None)
+    step.alive = lambda i: os.waitpid(second, os.WNOHANG)[0] == 0 if i == 2 else True
+    with pytest.raises(LockstepError, match="ended"):
+        step.exchange(b"round one")
+    step.fail("the first process saw process 2 end")
+    assert os.waitpid(first, 0)[1] != 0  # it left with an error, instead of waiting on
+
+
+def test_a_failure_crosses_as_the_exception_it_was():
+    step = Lockstep(2)
+
+    def child(s: Lockstep) -> None:
+        s.fail("the process of r2 failed", OSError(28, "No space left on device", "x.arrows"))
+
+    pid = _fork(step, 1, child)
+    with pytest.raises(OSError, match="No space left") as caught:
+        step.exchange(b"one")
+    assert caught.value.errno == 28 and "the process of r2 failed" in caught.value.__notes__
+    os.waitpid(pid, 0)

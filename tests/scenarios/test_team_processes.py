@@ -4,13 +4,19 @@ cleanly, with every robot's files."""
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
+import os
+import signal
+import threading
+import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 
+from ddp.errors import OutputError
 from ddp.runtime.lockstep import LockstepError
 from ddp.runtime.loop import RunStatus
 from ddp.scenario import prepare
@@ -62,8 +68,8 @@ def run(tmp_path: Path, processes: int, seconds: float, seed: int = 0, **kwargs)
 
 @pytest.mark.parametrize("seed", [0, 3])
 def test_two_processes_run_the_one_process_run(tmp_path, seed):
-    one, r1, events1 = run(tmp_path, 1, 80.0, seed)
-    two, r2, events2 = run(tmp_path, 2, 80.0, seed)
+    one, r1, events1 = run(tmp_path, 1, 100.0, seed)
+    two, r2, events2 = run(tmp_path, 2, 100.0, seed)
     assert r2.remote.keys() == {"r2"} and r1.remote == {}
     assert digest(two.run_dir) == digest(one.run_dir)
     assert {"activations-r2.parquet", "truth-r2.parquet", "facts-r2.jsonl"} <= set(
@@ -75,6 +81,12 @@ def test_two_processes_run_the_one_process_run(tmp_path, seed):
     ]
     assert any(e["robot"] == "r2" for e in events2)
     assert r2.robots == r1.robots and r2.ticks == r1.ticks
+    # what the pictures draw of r2 (its occurrences, its operators) is there too
+    rec1, rec2 = one.robots[1].recognition, two.robots[1].recognition
+    assert rec2.occurrences == rec1.occurrences
+    assert rec2.occurrences or seed != 0  # seed 0: r2 is recognized in roomb at 83 s
+    plans1, plans2 = one.robots[1].deliberation.plan_events, two.robots[1].deliberation.plan_events
+    assert [_strip(e) for e in plans2] == [_strip(e) for e in plans1] and plans2
 
 
 class Boom:
@@ -154,3 +166,86 @@ def test_worlds_that_go_apart_are_an_error_naming_the_tick(tmp_path):
             parts.run(20.0)
     finally:
         parts.release()
+
+
+class SaysGoodbye:
+    """Emits an event as it finishes (as the recognizer does with what the end of the
+    stream makes certain)."""
+
+    def on_tick(self, tick, time_s, state):
+        pass
+
+    def on_finish(self, state):
+        state.emit({"time": state.time_s, "event": "goodbye"})
+
+
+def test_events_of_a_finish_in_the_other_process_reach_the_listener(tmp_path):
+    events: list[dict] = []
+    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run", on_event=events.append)
+    parts.team_loop.processes = 2
+    parts.robots[1].loop.add_hook(SaysGoodbye())
+    try:
+        parts.run(5.0)
+    finally:
+        parts.release()
+    assert [e["robot"] for e in events if e["event"] == "goodbye"] == ["r2"]
+
+
+class Full:
+    """A disk that fills up under one robot's hook."""
+
+    def on_tick(self, tick, time_s, state):
+        if tick == 100:
+            raise OSError(errno.ENOSPC, "No space left on device", str(state.run_dir))
+
+
+def test_a_full_disk_in_the_other_process_is_an_output_error_as_in_one(tmp_path):
+    for processes in (1, 2):
+        parts = prepare(EXAMPLE, seed=0, out=tmp_path / f"run{processes}")
+        parts.team_loop.processes = processes
+        parts.robots[1].loop.add_hook(Full())
+        try:
+            with pytest.raises(OutputError, match="ENOSPC"):
+                parts.run(10.0)
+        finally:
+            parts.release()
+
+
+class Hangs:
+    """A hook of r2 that never returns from tick 40 (it notes its process id)."""
+
+    def __init__(self, note: Path) -> None:
+        self.note = note
+
+    def on_tick(self, tick, time_s, state):
+        if tick == 40:
+            self.note.write_text(str(os.getpid()))
+            while True:
+                time.sleep(0.005)
+
+
+def test_a_second_ctrl_c_breaks_a_tick_that_hangs_in_the_other_process(tmp_path):
+    note = tmp_path / "pid"
+    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
+    parts.team_loop.processes = 2
+    parts.robots[1].loop.add_hook(Hangs(note))
+
+    def ctrl_c_twice() -> None:  # as a terminal does: to every process of the run
+        while not note.exists() or not note.read_text():
+            time.sleep(0.01)
+        time.sleep(0.2)
+        for _ in range(2):
+            for pid in (os.getpid(), int(note.read_text())):
+                os.kill(pid, signal.SIGINT)
+            time.sleep(0.2)
+
+    threading.Thread(target=ctrl_c_twice, daemon=True).start()
+    try:
+        result, meta = parts.run(30.0)
+    finally:
+        parts.release()
+    assert result.status == RunStatus.INTERRUPTED
+    r2 = meta["summary"]["robots"]["r2"]  # its process ended before it reported
+    assert r2["final_region"] and "recognized" in r2 and r2["status"] == "interrupted"
+    for name in ("r1", "r2"):  # both robots' records, up to the hang
+        assert 39 <= pq.read_table(parts.run_dir / f"truth-{name}.parquet").num_rows <= 42
