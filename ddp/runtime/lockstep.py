@@ -29,7 +29,7 @@ import struct
 import time
 from collections.abc import Callable
 
-__all__ = ["Lockstep", "LockstepError", "available", "cpus"]
+__all__ = ["Lockstep", "LockstepError", "available", "cpus", "idle_cpus", "load_sample"]
 
 _INT = struct.Struct("<q")  # a slot's round (at 0), a payload's length (before it)
 _HEAD = 8
@@ -60,6 +60,34 @@ def cpus() -> int:
     if hasattr(os, "sched_getaffinity"):
         return len(os.sched_getaffinity(0))
     return os.cpu_count() or 1
+
+
+def load_sample() -> tuple[float, float, float] | None:
+    """The machine's busy CPU seconds so far (``/proc/stat``), this process's own (with
+    its children's) and the clock: the start of a look at how busy the rest of the
+    machine is (None where it cannot be read)."""
+    try:
+        with open("/proc/stat") as f:
+            ticks = [int(v) for v in f.readline().split()[1:9]]
+        busy = (sum(ticks) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")  # not idle
+    except (OSError, ValueError, IndexError):
+        return None
+    t = os.times()  # this process's CPU seconds, and its children's that ended
+    return busy, t.user + t.system + t.children_user + t.children_system, time.perf_counter()
+
+
+def idle_cpus(since: tuple[float, float, float] | None = None) -> float:
+    """How many CPUs the rest of the machine left idle since ``since`` (a
+    :func:`load_sample`; without one, over a look of 50 ms): the cores this process and
+    its children would get. The CPU count where it cannot be read."""
+    if since is None or time.perf_counter() - since[2] < 0.05:
+        since = load_sample()
+        time.sleep(0.05)
+    now = load_sample()
+    if since is None or now is None or now[2] <= since[2]:
+        return float(cpus())
+    others = (now[0] - since[0]) - (now[1] - since[1])  # CPU seconds not this process's
+    return max(0.0, (os.cpu_count() or 1) - others / (now[2] - since[2]))
 
 
 def available() -> bool:

@@ -91,6 +91,7 @@ class TeamResult:
     # the robots another process ran: what run.json says of each (TeamLoop.describe), as
     # that process computed it; None if it did not report (a run cut by a second Ctrl-C)
     remote: dict[str, dict | None] = field(default_factory=dict)
+    processes: int = 1  # the processes the robots ran in
 
 
 class TeamLoop:
@@ -117,7 +118,11 @@ class TeamLoop:
         link: TeamLink | None,
         processes: int = 1,
         describe: Callable[[Member], dict] | None = None,
+        load: tuple[float, float, float] | None = None,
     ) -> None:
+        """``load``: a :func:`ddp.runtime.lockstep.load_sample` from when the run began to
+        be built (how busy the rest of the machine is since decides how many processes
+        it gets; by default, from now)."""
         if len(members) != len(world.robots):
             raise ValueError("one member per robot of the world")
         if processes < 1:
@@ -127,6 +132,7 @@ class TeamLoop:
         self.link = link
         self.processes = processes
         self.describe = describe
+        self._load = load or lockstep.load_sample()  # how busy the machine is, until the run
 
     def run(self, seconds: float, progress: Callable[[int, int], None] | None = None) -> TeamResult:
         """Run for ``seconds`` of simulated time or until every robot has stopped.
@@ -139,6 +145,10 @@ class TeamLoop:
             try:
                 n = min(self.processes, len(self.members), lockstep.cpus())
                 if n > 1 and lockstep.available():
+                    # processes in lockstep wait for each other: on cores busy with other
+                    # work they are slower than one process, so only as many as are idle
+                    n = min(n, max(1, int(lockstep.idle_cpus(self._load) + 0.5)))
+                if n > 1:
                     return self._run_in_processes(n, seconds, progress, first)
                 local = [True] * len(self.members)
                 return self._run(seconds, progress, first, local, None)
@@ -236,6 +246,7 @@ class TeamLoop:
         status = RunStatus.COMPLETED
         tick = 0
         interrupted = False  # with several processes: Ctrl-C, as the first process said
+        processes = step.n if step is not None else 1
         remote: dict[str, dict | None] = {
             m.name: None for m, own in zip(members, local, strict=True) if not own
         }
@@ -358,6 +369,7 @@ class TeamLoop:
             {m.name: m.result for m in members},  # type: ignore[misc]
             world.robot_contacts,
             remote,
+            processes,
         )
 
     # -- several processes --------------------------------------------------------------

@@ -22,6 +22,7 @@ from typing import Any
 from ddp.errors import OUTPUT_ERRNOS, InputError, OutputError
 from ddp.executive.localization import Setting
 from ddp.runfiles import robot_file
+from ddp.runtime.lockstep import load_sample
 from ddp.runtime.loop import ClosedLoop, RunStatus, graceful_interrupts
 from ddp.runtime.team import LinkSettings, TeamLink
 from ddp.runtime.team_loop import Member, TeamLoop, TeamResult
@@ -140,6 +141,7 @@ class TeamParts:
                 "time_s": result.time_s,
                 "stop_reason": result.stop_reason,
                 "robot_contacts": result.robot_contacts,
+                "processes": result.processes,
                 "team_messages": {"sent": link.sent, "lost": link.lost} if link else None,
                 "warnings": self.warnings,
                 "robots": robots,
@@ -255,6 +257,7 @@ def build_team(
     """Assemble a team run: the world with every robot, then each robot's loop."""
     if start is not None:
         raise InputError("--start", "with several robots, each [[robots]] entry names its start")
+    load = load_sample()  # the machine's other work while the team is built
     skip = set(skip_sections)
     domain = scenario.domain
     sections = {
@@ -322,7 +325,7 @@ def build_team(
             members.append(member)
         for hook in hooks:
             robots[0].loop.add_hook(hook)
-        team_loop = TeamLoop(world, members, link, processes=scenario.team.processes)
+        team_loop = TeamLoop(world, members, link, processes=scenario.team.processes, load=load)
     except BaseException:
         world.close()
         raise

@@ -22,7 +22,8 @@ from ddp.runtime.loop import RunStatus
 from ddp.scenario import prepare
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "two_robots"
-WALL_CLOCK = ("plan_seconds", "seconds")  # keys that time the machine (a plan's), not the run
+# keys of how the run was run, not of what happened: a plan's time, the processes
+WALL_CLOCK = ("plan_seconds", "seconds", "processes")
 
 
 def _strip(value):
@@ -71,6 +72,7 @@ def test_two_processes_run_the_one_process_run(tmp_path, seed):
     one, r1, events1 = run(tmp_path, 1, 100.0, seed)
     two, r2, events2 = run(tmp_path, 2, 100.0, seed)
     assert r2.remote.keys() == {"r2"} and r1.remote == {}
+    assert (r1.processes, r2.processes) == (1, 2)
     assert digest(two.run_dir) == digest(one.run_dir)
     assert {"activations-r2.parquet", "truth-r2.parquet", "facts-r2.jsonl"} <= set(
         p.name for p in two.run_dir.iterdir()
