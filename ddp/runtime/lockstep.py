@@ -32,9 +32,9 @@ from collections.abc import Callable
 __all__ = ["Lockstep", "LockstepError", "available", "cpus", "idle_cpus", "load_sample"]
 
 _INT = struct.Struct("<q")  # a slot's round (at 0), a payload's length (before it)
-_HEAD = 8
-_MESSAGE = 4096  # a failure's message, after the head
-_FAILED = -1
+_HEAD = 16  # a slot's round (at 0), then whether its process failed (at 8)
+_MESSAGE = 1 << 16  # a failure's message and exception, after the head
+_FAILED = 1
 _LOOK_S = 0.05  # a long wait checks this often that the process it waits for lives
 
 
@@ -63,13 +63,23 @@ def cpus() -> int:
 
 
 def load_sample() -> tuple[float, float, float] | None:
-    """The machine's busy CPU seconds so far (``/proc/stat``), this process's own (with
-    its children's) and the clock: the start of a look at how busy the rest of the
-    machine is (None where it cannot be read)."""
+    """The busy CPU seconds so far of the CPUs this process may run on (``/proc/stat``),
+    this process's own (with its children's) and the clock: the start of a look at how
+    busy the rest of the machine keeps them (None where it cannot be read)."""
+    mine = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    busy = 0.0
     try:
         with open("/proc/stat") as f:
-            ticks = [int(v) for v in f.readline().split()[1:9]]
-        busy = (sum(ticks) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")  # not idle
+            for line in f:
+                name, *fields = line.split()
+                if not name.startswith("cpu") or name == "cpu":
+                    continue
+                if not name[3:].isdigit():
+                    break
+                if mine is None or int(name[3:]) in mine:
+                    ticks = [int(v) for v in fields[:8]]
+                    busy += sum(ticks) - ticks[3] - ticks[4]  # all but idle and iowait
+        busy /= os.sysconf("SC_CLK_TCK")
     except (OSError, ValueError, IndexError):
         return None
     t = os.times()  # this process's CPU seconds, and its children's that ended
@@ -87,7 +97,7 @@ def idle_cpus(since: tuple[float, float, float] | None = None) -> float:
     if since is None or now is None or now[2] <= since[2]:
         return float(cpus())
     others = (now[0] - since[0]) - (now[1] - since[1])  # CPU seconds not this process's
-    return max(0.0, (os.cpu_count() or 1) - others / (now[2] - since[2]))
+    return max(0.0, cpus() - others / (now[2] - since[2]))
 
 
 def available() -> bool:
@@ -149,6 +159,18 @@ class Lockstep:
             out.append(bytes(mem[base + area + 8 : base + area + 8 + length]))
         return out
 
+    def exchange_large(self, payload: bytes) -> list[bytes]:
+        """:meth:`exchange` for payloads of any size: in pieces of ``capacity``, over as
+        many rounds as the largest needs (the number of pieces first)."""
+        cap = self.capacity
+        pieces = [payload[k : k + cap] for k in range(0, len(payload), cap)] or [b""]
+        counts = [int(c) for c in self.exchange(str(len(pieces)).encode())]
+        out = [bytearray() for _ in range(self.n)]
+        for j in range(max(counts)):
+            for k, got in enumerate(self.exchange(pieces[j] if j < len(pieces) else b"")):
+                out[k] += got
+        return [bytes(b) for b in out]
+
     def _wait(self, i: int, r: int) -> None:
         """Until process ``i`` has handed in round ``r``: spinning for ``SPIN_S`` (it is
         about to, as a rule), then giving the core away between looks (``sched_yield``:
@@ -163,7 +185,7 @@ class Lockstep:
             (seen,) = unpack(mem, base)
             if seen >= r:
                 return
-            if seen == _FAILED:
+            if unpack(mem, base + 8)[0] == _FAILED:  # after its last round, if any
                 raise self._failure(i)
             spins += 1
             if spins % 64 == 0:
@@ -179,7 +201,7 @@ class Lockstep:
         another that died without a word, and the one that saw it said so), or ``i``
         ended."""
         for k in range(self.n):
-            if k != self.index and _INT.unpack_from(self._mem, self._base(k))[0] == _FAILED:
+            if k != self.index and _INT.unpack_from(self._mem, self._base(k) + 8)[0] == _FAILED:
                 raise self._failure(k)
         if not self.alive(i):
             raise LockstepError(f"{self.names[i]} ended")
@@ -203,7 +225,7 @@ class Lockstep:
         mem[me + 8 : me + 8 + len(text)] = text
         _INT.pack_into(mem, me + 8 + len(text), len(blob))
         mem[me + 16 + len(text) : me + 16 + len(text) + len(blob)] = blob
-        _INT.pack_into(mem, self._base(self.index), _FAILED)
+        _INT.pack_into(mem, self._base(self.index) + 8, _FAILED)  # the rounds it gave stay
 
     def _failure(self, i: int) -> BaseException:
         base = self._base(i) + _HEAD

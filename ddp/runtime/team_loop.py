@@ -116,7 +116,7 @@ class TeamLoop:
         world: World,
         members: Sequence[Member],
         link: TeamLink | None,
-        processes: int = 1,
+        processes: int | str = 1,
         describe: Callable[[Member], dict] | None = None,
         load: tuple[float, float, float] | None = None,
     ) -> None:
@@ -125,8 +125,8 @@ class TeamLoop:
         it gets; by default, from now)."""
         if len(members) != len(world.robots):
             raise ValueError("one member per robot of the world")
-        if processes < 1:
-            raise ValueError("processes must be at least 1")
+        if processes != "auto" and (not isinstance(processes, int) or processes < 1):
+            raise ValueError('processes must be "auto" or at least 1')
         self.world = world
         self.members = list(members)
         self.link = link
@@ -143,11 +143,7 @@ class TeamLoop:
         first = self.members[0].loop.state
         with graceful_interrupts(first):
             try:
-                n = min(self.processes, len(self.members), lockstep.cpus())
-                if n > 1 and lockstep.available():
-                    # processes in lockstep wait for each other: on cores busy with other
-                    # work they are slower than one process, so only as many as are idle
-                    n = min(n, max(1, int(lockstep.idle_cpus(self._load) + 0.5)))
+                n = self._processes()
                 if n > 1:
                     return self._run_in_processes(n, seconds, progress, first)
                 local = [True] * len(self.members)
@@ -155,6 +151,20 @@ class TeamLoop:
             except BaseException:
                 self.world.close()
                 raise
+
+    def _processes(self) -> int:
+        """How many processes the run gets: ``processes`` (``"auto"``: one per robot, and
+        no more than the cores the rest of the machine left idle while the team was
+        built; processes in lockstep wait for each other, and on cores busy with other
+        work they are slower than one), at most one per robot and per CPU, and 1 where
+        :func:`ddp.runtime.lockstep.available` says no."""
+        want = len(self.members) if self.processes == "auto" else int(self.processes)
+        n = min(want, len(self.members), lockstep.cpus())
+        if n <= 1 or not lockstep.available():
+            return 1
+        if self.processes == "auto":
+            n = min(n, max(1, int(lockstep.idle_cpus(self._load) + 0.5)))
+        return n
 
     def _run_in_processes(
         self,
@@ -194,6 +204,7 @@ class TeamLoop:
             for pid in pids:
                 _reap(pid)
             step.close()
+            self._finish(raising=False, local=[o == 0 for o in owner])
             raise
         try:
             return self._run(seconds, progress, first, [o == 0 for o in owner], step)
@@ -221,8 +232,21 @@ class TeamLoop:
             signal.signal(signal.SIGTERM, signal.SIG_IGN)
             # output of its own, on the same descriptors: a thread of the parent (a progress
             # bar's) may have held the lock of sys.stdout's buffer when it forked
-            sys.stdout = open(1, "w", buffering=1, closefd=False)  # noqa: SIM115
-            sys.stderr = open(2, "w", buffering=1, closefd=False)  # noqa: SIM115
+            for name, fd in (("stdout", 1), ("stderr", 2)):
+                was = getattr(sys, f"__{name}__", None)
+                encoding = getattr(was, "encoding", None) or "utf-8"
+                setattr(
+                    sys,
+                    name,
+                    open(  # noqa: SIM115 - this process's to its end
+                        fd,
+                        "w",
+                        buffering=1,
+                        closefd=False,
+                        encoding=encoding,
+                        errors="backslashreplace",
+                    ),
+                )
             parent = os.getppid()
             step.index = index
             step.alive = lambda i: os.getppid() == parent
@@ -231,6 +255,9 @@ class TeamLoop:
         except BaseException:  # noqa: S110 - told to the others by _run (step.fail)
             pass
         finally:
+            with contextlib.suppress(BaseException):
+                sys.stdout.flush()
+                sys.stderr.flush()
             os._exit(code)
 
     def _run(
@@ -250,6 +277,7 @@ class TeamLoop:
         remote: dict[str, dict | None] = {
             m.name: None for m, own in zip(members, local, strict=True) if not own
         }
+        sides: list[_Side] = []
         try:
             sides = [
                 _Side(m, robot, self.link, mine)
@@ -258,8 +286,8 @@ class TeamLoop:
             own = [side for side in sides if side.local]
             if step is not None:
                 self._wire = _Wire.of(self._owner, sides, self.link)
-                for side in own:  # events go to the first process's listener, in turn
-                    side.forward(step.index != 0)
+                for side in own:  # events go to the first process's listener, in robot order
+                    side.forward(True)
             for side in sides:
                 side.read_link(0)
             for side in own:
@@ -272,6 +300,13 @@ class TeamLoop:
                         start(st)
             for side in own:
                 side.on_ticks = [hook.on_tick for hook in side.member.loop.hooks]
+            if step is not None:  # the start's events (the first plans), robot by robot
+                held = {i: side.take_events() for i, side in enumerate(sides) if side.local}
+                told: dict[int, list[dict]] = {}
+                for raw in step.exchange_large(pickle.dumps(held, pickle.HIGHEST_PROTOCOL)):
+                    told.update(pickle.loads(raw))
+                if step.index == 0:
+                    self._tell(sides, told)
             commands: list[Any] = [None] * len(sides)
             for tick in range(1, n + 1):
                 for i, side in enumerate(sides):
@@ -324,14 +359,19 @@ class TeamLoop:
                     status = RunStatus.STOPPED
                     break
         except KeyboardInterrupt:  # a second Ctrl-C during a tick
+            for m, mine in zip(members, local, strict=True):
+                if mine:  # no further Ctrl-C out of what follows: the records get written
+                    m.loop.state.finishing = True
             status = RunStatus.INTERRUPTED
             first.interrupted = True
             if step is not None:  # the other processes finish their robots, and leave
                 step.fail("interrupted (Ctrl-C)", KeyboardInterrupt())
+                self._tell_held(step, sides)
                 step = None
         except BaseException as exc:
             if step is not None:
                 step.fail(self._failure(exc, local), exc)
+                self._tell_held(step, sides)
             self._finish(raising=False, local=local)
             raise
         time_s = tick * world.dt_s
@@ -427,11 +467,17 @@ class TeamLoop:
             packed += pickle.dumps(rare, protocol=pickle.HIGHEST_PROTOCOL)
         out = step.exchange(packed)
         interrupted = False
+        told: dict[int, list[dict]] = {}
         for k, raw in enumerate(out):
             layout = wire.ends[k]
             values = layout.unpack_from(raw)
             if k == 0:
                 interrupted = values[0] != 0.0
+            if len(raw) > layout.size:
+                for i, (result, events) in pickle.loads(raw[layout.size :]).items():
+                    told[i] = events
+                    if result is not None and k != step.index:
+                        sides[i].member.result = result
             if k == step.index:
                 continue
             at = 1
@@ -442,13 +488,8 @@ class TeamLoop:
                 if names:
                     m.exported = dict(zip(names, values[at + 1 : at + 1 + len(names)], strict=True))
                 at += 1 + len(names)
-            if len(raw) > layout.size:
-                for i, (result, events) in pickle.loads(raw[layout.size :]).items():
-                    if result is not None:
-                        sides[i].member.result = result
-                    if step.index == 0:  # the first process tells the listener
-                        for event in events:
-                            sides[i].tell(event)
+        if step.index == 0:  # the first process tells the listener, robot by robot
+            self._tell(sides, told)
         if interrupted and step.index != 0:
             first.interrupted = True  # this process's copy of the flag: as the first's
         return interrupted
@@ -468,15 +509,29 @@ class TeamLoop:
             if own:
                 report = self.describe(m) if self.describe else None
                 mine[k] = (m.result, report, sides[k].take_events())
-        for raw in step.exchange(pickle.dumps(mine, protocol=pickle.HIGHEST_PROTOCOL)):
+        told: dict[int, list[dict]] = {}
+        for raw in step.exchange_large(pickle.dumps(mine, protocol=pickle.HIGHEST_PROTOCOL)):
             for k, (result, report, events) in pickle.loads(raw).items():
-                if local[k]:
-                    continue
-                self.members[k].result = result
-                remote[self.members[k].name] = report
-                if step.index == 0:
-                    for event in events:
-                        sides[k].tell(event)
+                told[k] = events
+                if not local[k]:
+                    self.members[k].result = result
+                    remote[self.members[k].name] = report
+        if step.index == 0:
+            self._tell(sides, told)
+
+    def _tell_held(self, step: lockstep.Lockstep, sides: list[_Side]) -> None:
+        """A run that ends with an error: the first process's own robots' events held
+        for the swap that does not come, to the listener."""
+        if step.index == 0:
+            self._tell(sides, {i: s.take_events() for i, s in enumerate(sides) if s.local})
+
+    @staticmethod
+    def _tell(sides: list[_Side], told: dict[int, list[dict]]) -> None:
+        """Every robot's events of a swap to its listener, in robot order (the order of
+        one process)."""
+        for i in sorted(told):
+            for event in told[i]:
+                sides[i].tell(event)
 
     def _failure(self, exc: BaseException, local: list[bool]) -> str:
         names = ", ".join(m.name for m, own in zip(self.members, local, strict=True) if own)

@@ -125,8 +125,9 @@ class TeamSection:
     delay_s: float = 0.1
     loss: float = 0.0
     # the robots' loops run in this many processes, side by side on a machine with the
-    # cores (ddp.runtime.lockstep; the same run, bit for bit); 1: in the one process
-    processes: int = 1
+    # cores (ddp.runtime.lockstep; the same run, bit for bit); 1: in the one process;
+    # "auto": as many as the robots, the CPUs and the cores left idle allow
+    processes: int | str = 1
 
 
 @dataclass(frozen=True)
@@ -336,9 +337,11 @@ def load_scenario(path: str | Path) -> Scenario:
         raise team_table.error("delay_s", f"'delay_s' must be from 0 to {MAX_DELAY_S:g} (s)")
     if not 0.0 <= team.loss < 1.0:
         raise team_table.error("loss", "'loss' must be a probability from 0 up to (not) 1")
-    if not 1 <= team.processes <= MAX_PROCESSES:
+    if team.processes != "auto" and not (
+        isinstance(team.processes, int) and 1 <= team.processes <= MAX_PROCESSES
+    ):
         raise team_table.error(
-            "processes", f"'processes' must be an integer from 1 to {MAX_PROCESSES}"
+            "processes", f"'processes' must be \"auto\" or an integer from 1 to {MAX_PROCESSES}"
         )
     return Scenario(
         path=file,

@@ -103,3 +103,18 @@ def test_a_failure_crosses_as_the_exception_it_was():
         step.exchange(b"one")
     assert caught.value.errno == 28 and "the process of r2 failed" in caught.value.__notes__
     os.waitpid(pid, 0)
+
+
+def test_a_large_exchange_goes_in_pieces_and_comes_back_whole():
+    step = Lockstep(2, capacity=1000)
+    big = [bytes(range(256)) * 20, b"", b"x" * 999, b"y" * 1001]  # 5120, 0, 999, 1001 bytes
+
+    def child(s: Lockstep) -> None:
+        for k, mine in enumerate(big):
+            if s.exchange_large(mine[::-1]) != [big[k], big[k][::-1]]:
+                raise SystemExit(1)
+
+    pid = _fork(step, 1, child)
+    for payload in big:
+        assert step.exchange_large(payload) == [payload, payload[::-1]]
+    assert os.waitpid(pid, 0)[1] == 0

@@ -77,10 +77,9 @@ def test_two_processes_run_the_one_process_run(tmp_path, seed):
     assert {"activations-r2.parquet", "truth-r2.parquet", "facts-r2.jsonl"} <= set(
         p.name for p in two.run_dir.iterdir()
     )
-    # r2's events reach the listener of the first process, in the order of the run
-    assert [_strip(e) for e in events2 if e["robot"] == "r2"] == [
-        _strip(e) for e in events1 if e["robot"] == "r2"
-    ]
+    # every robot's events reach the listener of the first process, in the order of
+    # the one-process run
+    assert [_strip(e) for e in events2] == [_strip(e) for e in events1]
     assert any(e["robot"] == "r2" for e in events2)
     assert r2.robots == r1.robots and r2.ticks == r1.ticks
     # what the pictures draw of r2 (its occurrences, its operators) is there too
@@ -251,3 +250,28 @@ def test_a_second_ctrl_c_breaks_a_tick_that_hangs_in_the_other_process(tmp_path)
     assert r2["final_region"] and "recognized" in r2 and r2["status"] == "interrupted"
     for name in ("r1", "r2"):  # both robots' records, up to the hang
         assert 39 <= pq.read_table(parts.run_dir / f"truth-{name}.parquet").num_rows <= 42
+
+
+def test_one_process_where_lockstep_is_not_available(tmp_path, monkeypatch):
+    from ddp.runtime import lockstep
+
+    monkeypatch.setattr(lockstep, "available", lambda: False)  # e.g. an ARM machine
+    _, result, _ = run(tmp_path, 2, 2.0)
+    assert result.processes == 1 and result.remote == {}
+
+
+@pytest.mark.parametrize("value", ["0", "17", '"many"', "1.5"])
+def test_processes_is_auto_or_a_count(tmp_path, capsys, value):
+    from ddp.cli import main
+
+    folder = tmp_path / "team"
+    folder.mkdir()
+    text = (EXAMPLE / "scenario.toml").read_text().replace("../../", f"{EXAMPLE.parents[1]}/")
+    lines = [
+        f"processes = {value}" if ln.startswith("processes") else ln for ln in text.split("\n")
+    ]
+    (folder / "scenario.toml").write_text("\n".join(lines))
+    (folder / "floor.toml").write_text((EXAMPLE / "floor.toml").read_text())
+    assert main(["check", str(folder)]) == 2
+    line = next(k for k, ln in enumerate(lines, 1) if ln.startswith("processes"))
+    assert f"scenario.toml:{line}:1: 'processes' must be " in capsys.readouterr().err
