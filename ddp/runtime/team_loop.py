@@ -20,6 +20,7 @@ same, bit for bit.
 from __future__ import annotations
 
 import contextlib
+import gc
 import math
 import os
 import pickle
@@ -187,6 +188,10 @@ class TeamLoop:
         sys.stderr.flush()
         pids: list[int] = []
         step.alive = lambda i: _alive(pids[i - 1])
+        # what the process holds when it forks is left alone by the garbage collector
+        # (in both processes, for the run): its passes would touch, and so copy, every
+        # page the two share
+        gc.freeze()
         try:
             for index in range(1, n):
                 with warnings.catch_warnings():
@@ -204,6 +209,7 @@ class TeamLoop:
             for pid in pids:
                 _reap(pid)
             step.close()
+            gc.unfreeze()
             self._finish(raising=False, local=[o == 0 for o in owner])
             raise
         try:
@@ -212,6 +218,7 @@ class TeamLoop:
             for pid in pids:
                 _reap(pid)
             step.close()
+            gc.unfreeze()
 
     def _child(
         self,
