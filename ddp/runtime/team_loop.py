@@ -294,7 +294,7 @@ class TeamLoop:
             if step is not None:
                 self._wire = _Wire.of(self._owner, sides, self.link)
                 for side in own:  # events go to the first process's listener, in robot order
-                    side.forward(True)
+                    side.forward()
             for side in sides:
                 side.read_link(0)
             for side in own:
@@ -704,9 +704,9 @@ class _Side:
         self.view: Mapping[str, float] = {}
         self._record = loop.recorder.record if loop.recorder is not None else None
 
-    def forward(self, hold: bool) -> None:
-        """Hold the robot's events (the listener is in the first process) to be sent."""
-        if hold and self._listener is not None:
+    def forward(self) -> None:
+        """Hold the robot's events to be sent (the first process tells the listener)."""
+        if self._listener is not None:
             self._events = []
             self.state.on_event = self._events.append
 

@@ -54,6 +54,15 @@ def digest(run_dir: Path) -> dict[str, str]:
     return out
 
 
+def team(out: Path, processes: int, hooks=(), **kwargs):
+    """The example prepared into ``out`` for ``processes``, with ``(robot index, hook)``s."""
+    parts = prepare(EXAMPLE, seed=0, out=out, **kwargs)
+    parts.team_loop.processes = processes
+    for robot, hook in hooks:
+        parts.robots[robot].loop.add_hook(hook)
+    return parts
+
+
 def run(tmp_path: Path, processes: int, seconds: float, seed: int = 0, **kwargs):
     events: list[dict] = []
     parts = prepare(
@@ -103,9 +112,7 @@ class Boom:
 
 @pytest.mark.parametrize("robot", [0, 1], ids=["in-the-first-process", "in-the-other"])
 def test_a_failure_in_either_process_ends_the_run_with_every_robots_files(tmp_path, robot):
-    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
-    parts.team_loop.processes = 2
-    parts.robots[robot].loop.add_hook(Boom(200))
+    parts = team(tmp_path / "run", 2, [(robot, Boom(200))])
     try:
         with pytest.raises((ValueError, LockstepError), match="boom at tick 200"):
             parts.run(30.0)
@@ -131,9 +138,7 @@ class Interrupt:
 
 
 def test_an_interrupt_ends_every_process_and_keeps_the_records(tmp_path):
-    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
-    parts.team_loop.processes = 2
-    parts.robots[0].loop.add_hook(Interrupt(120))
+    parts = team(tmp_path / "run", 2, [(0, Interrupt(120))])
     try:
         result, meta = parts.run(60.0)
     finally:
@@ -159,8 +164,7 @@ class Kidnap:
 
 
 def test_worlds_that_go_apart_are_an_error_naming_the_tick(tmp_path):
-    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
-    parts.team_loop.processes = 2
+    parts = team(tmp_path / "run", 2)
     parts.robots[0].loop.add_hook(Kidnap(80, parts.world))
     try:
         with pytest.raises(LockstepError, match="worlds went apart at tick 81"):
@@ -182,9 +186,7 @@ class SaysGoodbye:
 
 def test_events_of_a_finish_in_the_other_process_reach_the_listener(tmp_path):
     events: list[dict] = []
-    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run", on_event=events.append)
-    parts.team_loop.processes = 2
-    parts.robots[1].loop.add_hook(SaysGoodbye())
+    parts = team(tmp_path / "run", 2, [(1, SaysGoodbye())], on_event=events.append)
     try:
         parts.run(5.0)
     finally:
@@ -202,9 +204,7 @@ class Full:
 
 def test_a_full_disk_in_the_other_process_is_an_output_error_as_in_one(tmp_path):
     for processes in (1, 2):
-        parts = prepare(EXAMPLE, seed=0, out=tmp_path / f"run{processes}")
-        parts.team_loop.processes = processes
-        parts.robots[1].loop.add_hook(Full())
+        parts = team(tmp_path / f"run{processes}", processes, [(1, Full())])
         try:
             with pytest.raises(OutputError, match="ENOSPC"):
                 parts.run(10.0)
@@ -227,9 +227,7 @@ class Hangs:
 
 def test_a_second_ctrl_c_breaks_a_tick_that_hangs_in_the_other_process(tmp_path):
     note = tmp_path / "pid"
-    parts = prepare(EXAMPLE, seed=0, out=tmp_path / "run")
-    parts.team_loop.processes = 2
-    parts.robots[1].loop.add_hook(Hangs(note))
+    parts = team(tmp_path / "run", 2, [(1, Hangs(note))])
 
     def ctrl_c_twice() -> None:  # as a terminal does: to every process of the run
         while not note.exists() or not note.read_text():
